@@ -29,8 +29,8 @@ Verdict validate(const action_t& m, const Layout& layout) {
   c.finite_each("ee_pos_target", m.ee_pos_target);
   c.unit_quaternion("ee_quat_target", m.ee_quat_target);
   const int64_t mask = static_cast<uint32_t>(m.enable_mask);
-  const int64_t known = layout.n_action_groups >= 32 ? 0xFFFFFFFFLL
-                                                      : (int64_t{1} << layout.n_action_groups) - 1;
+  const int64_t known =
+      layout.n_action_groups >= 32 ? 0xFFFFFFFFLL : (int64_t{1} << layout.n_action_groups) - 1;
   if ((mask & ~known) != 0) {
     c.fail("enable_mask", std::to_string(m.enable_mask),
            "sets bits beyond the " + std::to_string(layout.n_action_groups) + " action groups");

@@ -23,7 +23,8 @@ class Checker {
   void fail(std::string_view field, std::string_view value, std::string_view rule) {
     if (failed()) return;
     // Built with append(): GCC 12 reports a false -Wrestrict on chains of operator+ (PR 105329).
-    reason_.append(type_).append(".").append(field).append(" = ").append(value).append(": ").append(rule);
+    reason_.append(type_).append(".").append(field).append(" = ").append(value).append(": ").append(
+        rule);
   }
 
   void finite(const char* field, double v) {
@@ -40,7 +41,8 @@ class Checker {
   // Sizes: the array's length must equal `expected`; `what` says where expected comes from.
   void size_equals(const char* field, int64_t got, int64_t expected, const char* what) {
     if (got != expected) {
-      fail(field, std::to_string(got), "must equal " + std::to_string(expected) + " (" + what + ")");
+      fail(field, std::to_string(got),
+           "must equal " + std::to_string(expected) + " (" + what + ")");
     }
   }
   void vector_size(const char* field, std::size_t got, int64_t count, const char* count_field) {
@@ -58,7 +60,8 @@ class Checker {
   void in_range(const char* field, double v, double lo, double hi) {
     if (!(v >= lo && v <= hi)) fail(field, str(v), "must be in [" + str(lo) + ", " + str(hi) + "]");
   }
-  void one_of(const char* field, int64_t v, std::initializer_list<int64_t> allowed, const char* what) {
+  void one_of(const char* field, int64_t v, std::initializer_list<int64_t> allowed,
+              const char* what) {
     for (int64_t a : allowed) {
       if (a == v) return;
     }
@@ -73,7 +76,8 @@ class Checker {
     if (failed()) return;
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     if (std::abs(norm - 1.0) > tolerance) {
-      fail(field, "norm " + str(norm), "must be a unit quaternion (|norm - 1| <= " + str(tolerance) + ")");
+      fail(field, "norm " + str(norm),
+           "must be a unit quaternion (|norm - 1| <= " + str(tolerance) + ")");
     }
   }
 

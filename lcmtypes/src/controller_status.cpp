@@ -71,13 +71,15 @@ Verdict validate(const controller_status_t& m, const Layout& layout) {
     c.one_of((std::string("bus_state").append(at)).c_str(), m.bus_state[b],
              {S::BUS_ERROR_ACTIVE, S::BUS_ERROR_PASSIVE, S::BUS_OFF, S::BUS_DOWN},
              "bus state (controller_status_t.BUS_*)");
-    if (b < m.bus_name.size() && b < layout.bus_names.size() && m.bus_name[b] != layout.bus_names[b]) {
+    if (b < m.bus_name.size() && b < layout.bus_names.size() &&
+        m.bus_name[b] != layout.bus_names[b]) {
       c.fail(std::string("bus_name").append(at), "'" + m.bus_name[b] + "'",
              "must be '" + layout.bus_names[b] + "' (robot description bus order)");
     }
     if (b < m.bus_load.size()) {
       c.finite((std::string("bus_load").append(at)).c_str(), m.bus_load[b]);
-      c.at_least((std::string("bus_load").append(at)).c_str(), static_cast<double>(m.bus_load[b]), 0.0);
+      c.at_least((std::string("bus_load").append(at)).c_str(), static_cast<double>(m.bus_load[b]),
+                 0.0);
     }
     for (const auto* counts : {&m.bus_frames_tx, &m.bus_frames_rx, &m.bus_errors}) {
       if (b < counts->size()) c.at_least(("bus counter" + at).c_str(), (*counts)[b], int64_t{0});

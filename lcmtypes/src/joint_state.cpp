@@ -48,10 +48,10 @@ Verdict validate(const joint_state_t& m, const Layout& layout) {
 template <>
 const wire::Schema& schema_of<joint_state_t>() {
   static constexpr Field kFields[] = {
-      {"utime", Kind::i64, 1, -1},       {"seq", Kind::i64, 1, -1},
-      {"mode", Kind::i8, 1, -1},         {"joint_names_hash", Kind::i64, 1, -1},
-      {"n_joints", Kind::i32, 1, -1},    {"q", Kind::f64, 0, 4},
-      {"qd", Kind::f64, 0, 4},           {"tau", Kind::f64, 0, 4},
+      {"utime", Kind::i64, 1, -1},      {"seq", Kind::i64, 1, -1},
+      {"mode", Kind::i8, 1, -1},        {"joint_names_hash", Kind::i64, 1, -1},
+      {"n_joints", Kind::i32, 1, -1},   {"q", Kind::f64, 0, 4},
+      {"qd", Kind::f64, 0, 4},          {"tau", Kind::f64, 0, 4},
       {"temperature", Kind::f32, 0, 4},
   };
   static const wire::Schema kSchema{"joint_state_t", joint_state_t::getHash(), kFields};

@@ -54,7 +54,8 @@ Verdict validate(const safety_event_t& m, const Layout& layout) {
            "must be -1 or a joint index below " + std::to_string(layout.n_joints));
   }
   // `measured` may be NaN: a non-finite measurement is itself a reason for an event.
-  if (std::isinf(m.limit) || std::isnan(m.limit)) c.fail("limit", detail::Checker::str(m.limit), "must be finite");
+  if (std::isinf(m.limit) || std::isnan(m.limit))
+    c.fail("limit", detail::Checker::str(m.limit), "must be finite");
   c.one_of("reaction", m.reaction,
            {E::REACTION_NONE, E::REACTION_CLAMP, E::REACTION_HOLD, E::REACTION_SAFE_IDLE,
             E::REACTION_FAULT},
@@ -68,11 +69,11 @@ Verdict validate(const safety_event_t& m, const Layout& layout) {
 template <>
 const wire::Schema& schema_of<safety_event_t>() {
   static constexpr Field kFields[] = {
-      {"utime", Kind::i64, 1, -1},      {"seq", Kind::i64, 1, -1},
-      {"code", Kind::i16, 1, -1},       {"joint", Kind::i32, 1, -1},
-      {"measured", Kind::f64, 1, -1},   {"limit", Kind::f64, 1, -1},
-      {"reaction", Kind::i8, 1, -1},    {"mode_before", Kind::i8, 1, -1},
-      {"mode_after", Kind::i8, 1, -1},  {"active", Kind::boolean, 1, -1},
+      {"utime", Kind::i64, 1, -1},     {"seq", Kind::i64, 1, -1},
+      {"code", Kind::i16, 1, -1},      {"joint", Kind::i32, 1, -1},
+      {"measured", Kind::f64, 1, -1},  {"limit", Kind::f64, 1, -1},
+      {"reaction", Kind::i8, 1, -1},   {"mode_before", Kind::i8, 1, -1},
+      {"mode_after", Kind::i8, 1, -1}, {"active", Kind::boolean, 1, -1},
       {"detail", Kind::string, 1, -1},
   };
   static const wire::Schema kSchema{"safety_event_t", safety_event_t::getHash(), kFields};

@@ -19,14 +19,14 @@ Verdict validate(const sim_command_t& m, const Layout& layout) {
   detail::Checker c("sim_command_t");
   c.at_least("utime", m.utime, int64_t{0});
   c.at_least("seq", m.seq, int64_t{0});
-  c.one_of("verb", m.verb,
-           {S::VERB_SET_STATE, S::VERB_INJECT_FAULT, S::VERB_CLEAR_FAULT, S::VERB_PAUSE,
-            S::VERB_RESUME},
-           "verb (sim_command_t.VERB_*)");
+  c.one_of(
+      "verb", m.verb,
+      {S::VERB_SET_STATE, S::VERB_INJECT_FAULT, S::VERB_CLEAR_FAULT, S::VERB_PAUSE, S::VERB_RESUME},
+      "verb (sim_command_t.VERB_*)");
   c.one_of("fault", m.fault,
            {S::FAULT_ALL, S::FAULT_FRAME_DROP, S::FAULT_FRAME_DELAY, S::FAULT_FRAME_CORRUPT,
-            S::FAULT_BUS_OFF, S::FAULT_MOTOR_FAULT, S::FAULT_ENCODER_SPIKE,
-            S::FAULT_MOCAP_DROPOUT, S::FAULT_ESTOP, S::FAULT_OBJECT_PUSH},
+            S::FAULT_BUS_OFF, S::FAULT_MOTOR_FAULT, S::FAULT_ENCODER_SPIKE, S::FAULT_MOCAP_DROPOUT,
+            S::FAULT_ESTOP, S::FAULT_OBJECT_PUSH},
            "fault (sim_command_t.FAULT_*)");
   c.finite("value", m.value);
   c.finite("duration_s", m.duration_s);

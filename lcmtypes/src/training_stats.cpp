@@ -48,7 +48,8 @@ Verdict validate(const training_stats_t& m, const Layout& /*layout*/) {
   c.vector_size("alpha", m.alpha.size(), m.n_tasks, "n_tasks");
   for (std::size_t t = 0; t < m.task_name.size() && !c.failed(); ++t) {
     const std::string at = detail::Checker::indexed("", t);
-    if (m.task_name[t].empty()) c.fail(std::string("task_name").append(at), "''", "must not be empty");
+    if (m.task_name[t].empty())
+      c.fail(std::string("task_name").append(at), "''", "must not be empty");
     if (t < m.successes.size() && t < m.attempts.size()) {
       c.at_least((std::string("successes").append(at)).c_str(), m.successes[t], int64_t{0});
       if (m.successes[t] > m.attempts[t]) {
@@ -56,10 +57,12 @@ Verdict validate(const training_stats_t& m, const Layout& /*layout*/) {
                "must not exceed attempts" + at + " = " + std::to_string(m.attempts[t]));
       }
     }
-    if (t < m.buffer_size.size()) c.at_least((std::string("buffer_size").append(at)).c_str(), m.buffer_size[t], int64_t{0});
+    if (t < m.buffer_size.size())
+      c.at_least((std::string("buffer_size").append(at)).c_str(), m.buffer_size[t], int64_t{0});
     // NaN means "not trained in this phase"; infinities are never meaningful.
     for (const auto* values : {&m.critic_loss, &m.actor_loss, &m.alpha}) {
-      if (t < values->size() && std::isinf((*values)[t])) c.fail("loss/alpha" + at, "inf", "must not be infinite");
+      if (t < values->size() && std::isinf((*values)[t]))
+        c.fail("loss/alpha" + at, "inf", "must not be infinite");
     }
   }
   return c.verdict();

@@ -46,7 +46,9 @@ std::string walk(const Schema& schema, const void* data, std::size_t size) {
            " bytes: larger than the limit of " + std::to_string(kMaxMessageBytes);
   }
   if (schema.fields.size() > kMaxFields) return std::string(schema.type_name) + ": schema too long";
-  if (size < 8) return std::string(schema.type_name) + ": " + std::to_string(size) + " bytes: truncated fingerprint";
+  if (size < 8)
+    return std::string(schema.type_name) + ": " + std::to_string(size) +
+           " bytes: truncated fingerprint";
   if (read_be(bytes, 8) != schema.fingerprint) {
     return std::string(schema.type_name) + ": fingerprint mismatch (another type or version)";
   }
@@ -59,8 +61,8 @@ std::string walk(const Schema& schema, const void* data, std::size_t size) {
     if (field.size_field >= 0) {
       count = scalar_value[static_cast<std::size_t>(field.size_field)];
       if (count < 0 || count > kMaxArrayLength) {
-        return prefix(schema, field) + ": size " + std::to_string(count) +
-               " outside [0, " + std::to_string(kMaxArrayLength) + "]";
+        return prefix(schema, field) + ": size " + std::to_string(count) + " outside [0, " +
+               std::to_string(kMaxArrayLength) + "]";
       }
     }
     if (field.kind == Kind::string) {
@@ -72,7 +74,8 @@ std::string walk(const Schema& schema, const void* data, std::size_t size) {
           return prefix(schema, field) + ": string length " + std::to_string(len) +
                  " outside [1, " + std::to_string(kMaxStringLength) + "]";
         }
-        if (size - pos < static_cast<std::size_t>(len)) return prefix(schema, field) + ": truncated";
+        if (size - pos < static_cast<std::size_t>(len))
+          return prefix(schema, field) + ": truncated";
         if (bytes[pos + static_cast<std::size_t>(len) - 1] != 0) {
           return prefix(schema, field) + ": string not NUL-terminated";
         }
@@ -83,7 +86,8 @@ std::string walk(const Schema& schema, const void* data, std::size_t size) {
       }
       continue;
     }
-    const std::size_t need = static_cast<std::size_t>(count) * static_cast<std::size_t>(element_bytes(field.kind));
+    const std::size_t need =
+        static_cast<std::size_t>(count) * static_cast<std::size_t>(element_bytes(field.kind));
     if (size - pos < need) {
       return prefix(schema, field) + ": truncated (" + std::to_string(size) + " bytes)";
     }

@@ -17,7 +17,9 @@ class ActionValidation : public ::testing::Test {
   action_t good = testing::Factory(11).action(layout);
 };
 
-TEST_F(ActionValidation, AcceptsAWellFormedAction) { EXPECT_TRUE(validate(good, layout)); }
+TEST_F(ActionValidation, AcceptsAWellFormedAction) {
+  EXPECT_TRUE(validate(good, layout));
+}
 
 TEST_F(ActionValidation, RejectsAHandArrayOfTheWrongSize) {
   auto m = good;

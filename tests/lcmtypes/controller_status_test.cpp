@@ -14,7 +14,9 @@ class ControllerStatusValidation : public ::testing::Test {
   controller_status_t good = testing::Factory(15).controller_status(layout);
 };
 
-TEST_F(ControllerStatusValidation, AcceptsAWellFormedStatus) { EXPECT_TRUE(validate(good, layout)); }
+TEST_F(ControllerStatusValidation, AcceptsAWellFormedStatus) {
+  EXPECT_TRUE(validate(good, layout));
+}
 
 TEST_F(ControllerStatusValidation, RejectsAnotherBusLayout) {
   Layout one_bus = layout;
@@ -53,7 +55,9 @@ TEST_F(ControllerStatusValidation, RejectsNonFiniteOrNegativeStatistics) {
 TEST_F(ControllerStatusValidation, RejectsAReplyJointOutsideTheRobot) {
   auto m = good;
   m.worst_reply_joint = 23;
-  EXPECT_REJECTED(m, layout, "controller_status_t.worst_reply_joint = 23: must be -1 or a joint index below 23");
+  EXPECT_REJECTED(
+      m, layout,
+      "controller_status_t.worst_reply_joint = 23: must be -1 or a joint index below 23");
 }
 
 }  // namespace

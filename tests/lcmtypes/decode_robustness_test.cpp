@@ -44,9 +44,9 @@ int feed_all(const std::vector<uint8_t>& bytes, const Layout& l) {
 }
 
 std::vector<std::vector<uint8_t>> valid_samples(Factory& f, const Layout& l) {
-  return {encode(f.joint_state(l)), encode(f.observation(l)), encode(f.action(l)),
+  return {encode(f.joint_state(l)), encode(f.observation(l)),       encode(f.action(l)),
           encode(f.command()),      encode(f.controller_status(l)), encode(f.safety_event(l)),
-          encode(f.mocap()),        encode(f.sim_command(l)),     encode(f.training_stats())};
+          encode(f.mocap()),        encode(f.sim_command(l)),       encode(f.training_stats())};
 }
 
 TEST(DecodeRobustness, RandomBytesAreRejected) {
@@ -68,7 +68,8 @@ TEST(DecodeRobustness, RandomBytesBehindAValidFingerprintAreRejectedOrValid) {
     for (int i = 0; i < 300; ++i) {
       std::vector<uint8_t> bytes(sample.begin(), sample.begin() + 8);  // right fingerprint
       bytes.resize(8 + static_cast<std::size_t>(f.integer(0, 1500)));
-      for (std::size_t k = 8; k < bytes.size(); ++k) bytes[k] = static_cast<uint8_t>(f.integer(0, 255));
+      for (std::size_t k = 8; k < bytes.size(); ++k)
+        bytes[k] = static_cast<uint8_t>(f.integer(0, 255));
       feed_all(bytes, l);  // must not crash; acceptance is possible only for valid contents
     }
   }
@@ -80,7 +81,8 @@ TEST(DecodeRobustness, EveryTruncationOfAValidMessageIsRejected) {
   for (const auto& sample : valid_samples(f, l)) {
     ASSERT_EQ(feed_all(sample, l), 1);
     for (std::size_t len = 0; len < sample.size(); ++len) {
-      const std::vector<uint8_t> cut(sample.begin(), sample.begin() + static_cast<std::ptrdiff_t>(len));
+      const std::vector<uint8_t> cut(sample.begin(),
+                                     sample.begin() + static_cast<std::ptrdiff_t>(len));
       EXPECT_EQ(feed_all(cut, l), 0) << "truncated to " << len << " of " << sample.size();
     }
     std::vector<uint8_t> longer = sample;
@@ -96,7 +98,8 @@ TEST(DecodeRobustness, BitFlipsNeverCrash) {
     for (int i = 0; i < 2000; ++i) {
       std::vector<uint8_t> bytes = sample;
       for (int64_t k = 0, flips = f.integer(1, 4); k < flips; ++k) {
-        const auto at = static_cast<std::size_t>(f.integer(0, static_cast<int64_t>(bytes.size()) - 1));
+        const auto at =
+            static_cast<std::size_t>(f.integer(0, static_cast<int64_t>(bytes.size()) - 1));
         bytes[at] ^= static_cast<uint8_t>(1U << f.integer(0, 7));
       }
       EXPECT_LE(feed_all(bytes, l), 1);
@@ -107,7 +110,8 @@ TEST(DecodeRobustness, BitFlipsNeverCrash) {
 // Overwrites the big-endian int32 at `offset`.
 void put_i32(std::vector<uint8_t>& bytes, std::size_t offset, int32_t v) {
   const auto u = static_cast<uint32_t>(v);
-  for (int k = 0; k < 4; ++k) bytes[offset + static_cast<std::size_t>(k)] = static_cast<uint8_t>(u >> (24 - 8 * k));
+  for (int k = 0; k < 4; ++k)
+    bytes[offset + static_cast<std::size_t>(k)] = static_cast<uint8_t>(u >> (24 - 8 * k));
 }
 
 TEST(DecodeRobustness, ForgedSizeFieldsAreRefusedBeforeAllocating) {

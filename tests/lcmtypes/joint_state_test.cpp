@@ -14,13 +14,16 @@ class JointStateValidation : public ::testing::Test {
   joint_state_t good = testing::Factory(13).joint_state(layout);
 };
 
-TEST_F(JointStateValidation, AcceptsAWellFormedState) { EXPECT_TRUE(validate(good, layout)); }
+TEST_F(JointStateValidation, AcceptsAWellFormedState) {
+  EXPECT_TRUE(validate(good, layout));
+}
 
 TEST_F(JointStateValidation, RejectsAnotherRobotsJointCount) {
   Layout seven = layout;
   seven.n_joints = 7;
   auto m = make_joint_state(seven);
-  EXPECT_REJECTED(m, layout, "joint_state_t.n_joints = 7: must equal 23 (joints in the robot description)");
+  EXPECT_REJECTED(m, layout,
+                  "joint_state_t.n_joints = 7: must equal 23 (joints in the robot description)");
 }
 
 TEST_F(JointStateValidation, RejectsAnotherJointOrder) {

@@ -27,18 +27,30 @@ class Factory {
  public:
   explicit Factory(uint32_t seed) : rng_(seed) {}
 
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
-  int64_t integer(int64_t lo, int64_t hi) { return std::uniform_int_distribution<int64_t>(lo, hi)(rng_); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
+  int64_t integer(int64_t lo, int64_t hi) {
+    return std::uniform_int_distribution<int64_t>(lo, hi)(rng_);
+  }
   std::string word() {
     std::string s;
-    for (int64_t i = 0, n = integer(1, 12); i < n; ++i) s += static_cast<char>('a' + integer(0, 25));
+    for (int64_t i = 0, n = integer(1, 12); i < n; ++i)
+      s += static_cast<char>('a' + integer(0, 25));
     return s;
   }
-  void fill(std::vector<double>& v, double lo, double hi) { for (double& x : v) x = uniform(lo, hi); }
-  void fill(std::vector<float>& v, double lo, double hi) { for (float& x : v) x = static_cast<float>(uniform(lo, hi)); }
+  void fill(std::vector<double>& v, double lo, double hi) {
+    for (double& x : v) x = uniform(lo, hi);
+  }
+  void fill(std::vector<float>& v, double lo, double hi) {
+    for (float& x : v) x = static_cast<float>(uniform(lo, hi));
+  }
   void unit_quat(double (&q)[4]) {
     double n = 0;
-    for (double& x : q) { x = uniform(-1, 1); n += x * x; }
+    for (double& x : q) {
+      x = uniform(-1, 1);
+      n += x * x;
+    }
     n = std::sqrt(n);
     for (double& x : q) x /= n;
   }
@@ -51,18 +63,26 @@ class Factory {
     auto m = make_joint_state(l);
     stamp(m.utime, m.seq);
     m.mode = static_cast<int8_t>(integer(0, 5));
-    fill(m.q, -3, 3); fill(m.qd, -5, 5); fill(m.tau, -80, 80); fill(m.temperature, 20, 70);
+    fill(m.q, -3, 3);
+    fill(m.qd, -5, 5);
+    fill(m.tau, -80, 80);
+    fill(m.temperature, 20, 70);
     return m;
   }
   observation_t observation(const Layout& l) {
     auto m = make_observation(l);
     stamp(m.utime, m.seq);
-    m.session_id = integer(1, 1000); m.step = integer(0, 100000); m.action_seq_applied = integer(-1, 1000);
-    m.mode = static_cast<int8_t>(integer(0, 5)); m.fault_bits = integer(0, 1 << 17);
-    fill(m.q, -3, 3); fill(m.qd, -5, 5);
+    m.session_id = integer(1, 1000);
+    m.step = integer(0, 100000);
+    m.action_seq_applied = integer(-1, 1000);
+    m.mode = static_cast<int8_t>(integer(0, 5));
+    m.fault_bits = integer(0, 1 << 17);
+    fill(m.q, -3, 3);
+    fill(m.qd, -5, 5);
     for (double& x : m.ee_pos) x = uniform(-1, 1);
     unit_quat(m.ee_quat);
-    m.object_valid = 1; m.object_age_us = integer(0, 50000);
+    m.object_valid = 1;
+    m.object_age_us = integer(0, 50000);
     for (double& x : m.object_pos) x = uniform(-1, 1);
     unit_quat(m.object_quat);
     return m;
@@ -70,7 +90,9 @@ class Factory {
   action_t action(const Layout& l) {
     auto m = make_action(l);
     stamp(m.utime, m.seq);
-    m.session_id = integer(1, 1000); m.obs_step = integer(0, 100000); m.task_id = static_cast<int32_t>(integer(0, 5));
+    m.session_id = integer(1, 1000);
+    m.obs_step = integer(0, 100000);
+    m.task_id = static_cast<int32_t>(integer(0, 5));
     fill(m.hand_q_target, -1.5, 1.5);
     for (double& x : m.ee_pos_target) x = uniform(-1, 1);
     unit_quat(m.ee_quat_target);
@@ -87,29 +109,39 @@ class Factory {
   controller_status_t controller_status(const Layout& l) {
     auto m = make_controller_status(l);
     stamp(m.utime, m.seq);
-    m.mode = static_cast<int8_t>(integer(0, 5)); m.session_id = integer(0, 1000);
+    m.mode = static_cast<int8_t>(integer(0, 5));
+    m.session_id = integer(0, 1000);
     m.fault_bits = integer(0, 1 << 17);
-    m.action_age_us = integer(-1, 100000); m.mocap_age_us = integer(-1, 100000);
-    m.worst_reply_age_us = integer(-1, 5000); m.worst_reply_joint = static_cast<int32_t>(integer(-1, l.n_joints - 1));
-    m.cycles = integer(0, 1'000'000'000); m.overruns = integer(0, 100);
-    for (float* f : {&m.period_mean_us, &m.period_p99_us, &m.period_max_us, &m.wakeup_latency_mean_us,
-                     &m.wakeup_latency_p99_us, &m.wakeup_latency_max_us, &m.compute_mean_us,
-                     &m.compute_p99_us, &m.compute_max_us}) {
+    m.action_age_us = integer(-1, 100000);
+    m.mocap_age_us = integer(-1, 100000);
+    m.worst_reply_age_us = integer(-1, 5000);
+    m.worst_reply_joint = static_cast<int32_t>(integer(-1, l.n_joints - 1));
+    m.cycles = integer(0, 1'000'000'000);
+    m.overruns = integer(0, 100);
+    for (float* f : {&m.period_mean_us, &m.period_p99_us, &m.period_max_us,
+                     &m.wakeup_latency_mean_us, &m.wakeup_latency_p99_us, &m.wakeup_latency_max_us,
+                     &m.compute_mean_us, &m.compute_p99_us, &m.compute_max_us}) {
       *f = static_cast<float>(uniform(0, 2000));
     }
     for (auto& s : m.bus_state) s = static_cast<int8_t>(integer(0, 3));
-    for (auto* v : {&m.bus_frames_tx, &m.bus_frames_rx, &m.bus_errors}) for (auto& x : *v) x = integer(0, 1 << 30);
+    for (auto* v : {&m.bus_frames_tx, &m.bus_frames_rx, &m.bus_errors})
+      for (auto& x : *v) x = integer(0, 1 << 30);
     fill(m.bus_load, 0, 0.7);
-    m.rejected_action = integer(0, 100); m.rejected_command = integer(0, 100); m.rejected_mocap = integer(0, 100);
+    m.rejected_action = integer(0, 100);
+    m.rejected_command = integer(0, 100);
+    m.rejected_mocap = integer(0, 100);
     m.last_reject_reason = word();
     return m;
   }
   safety_event_t safety_event(const Layout& l) {
-    auto m = make_safety_event(static_cast<int16_t>(integer(1, 17)), static_cast<int32_t>(integer(-1, l.n_joints - 1)));
+    auto m = make_safety_event(static_cast<int16_t>(integer(1, 17)),
+                               static_cast<int32_t>(integer(-1, l.n_joints - 1)));
     stamp(m.utime, m.seq);
-    m.measured = uniform(-10, 10); m.limit = uniform(0, 10);
+    m.measured = uniform(-10, 10);
+    m.limit = uniform(0, 10);
     m.reaction = static_cast<int8_t>(integer(0, 4));
-    m.mode_before = static_cast<int8_t>(integer(0, 5)); m.mode_after = static_cast<int8_t>(integer(0, 5));
+    m.mode_before = static_cast<int8_t>(integer(0, 5));
+    m.mode_after = static_cast<int8_t>(integer(0, 5));
     m.active = static_cast<int8_t>(integer(0, 1));
     m.detail = word();
     return m;
@@ -125,8 +157,12 @@ class Factory {
   sim_command_t sim_command(const Layout& l) {
     auto m = make_sim_command(sim_command_t::VERB_SET_STATE);
     stamp(m.utime, m.seq);
-    m.n_qpos = l.sim_nq; m.qpos.resize(static_cast<std::size_t>(l.sim_nq)); fill(m.qpos, -1, 1);
-    m.n_qvel = l.sim_nv; m.qvel.resize(static_cast<std::size_t>(l.sim_nv)); fill(m.qvel, -1, 1);
+    m.n_qpos = l.sim_nq;
+    m.qpos.resize(static_cast<std::size_t>(l.sim_nq));
+    fill(m.qpos, -1, 1);
+    m.n_qvel = l.sim_nv;
+    m.qvel.resize(static_cast<std::size_t>(l.sim_nv));
+    fill(m.qvel, -1, 1);
     m.target = word();
     return m;
   }
@@ -135,13 +171,16 @@ class Factory {
     for (int64_t i = 0, n = integer(1, 6); i < n; ++i) names.push_back(word());
     auto m = make_training_stats(names);
     stamp(m.utime, m.seq);
-    m.session_id = integer(1, 100); m.env_step = integer(0, 4'000'000);
+    m.session_id = integer(1, 100);
+    m.env_step = integer(0, 4'000'000);
     m.current_task = static_cast<int32_t>(integer(0, m.n_tasks - 1));
     m.steps_per_s = uniform(0, 500);
     for (std::size_t t = 0; t < names.size(); ++t) {
-      m.attempts[t] = integer(0, 1000); m.successes[t] = integer(0, m.attempts[t]);
+      m.attempts[t] = integer(0, 1000);
+      m.successes[t] = integer(0, m.attempts[t]);
       m.buffer_size[t] = integer(0, 1'000'000);
-      m.critic_loss[t] = static_cast<float>(uniform(0, 10)); m.actor_loss[t] = static_cast<float>(uniform(-10, 10));
+      m.critic_loss[t] = static_cast<float>(uniform(0, 10));
+      m.actor_loss[t] = static_cast<float>(uniform(-10, 10));
       m.alpha[t] = static_cast<float>(uniform(0.001, 1));
     }
     return m;

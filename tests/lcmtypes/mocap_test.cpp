@@ -14,7 +14,9 @@ class MocapValidation : public ::testing::Test {
   mocap_t good = testing::Factory(17).mocap();
 };
 
-TEST_F(MocapValidation, AcceptsAWellFormedSample) { EXPECT_TRUE(validate(good, layout)); }
+TEST_F(MocapValidation, AcceptsAWellFormedSample) {
+  EXPECT_TRUE(validate(good, layout));
+}
 
 TEST_F(MocapValidation, RejectsANonFinitePoseWhenValid) {
   auto m = good;

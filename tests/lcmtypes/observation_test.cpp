@@ -14,7 +14,9 @@ class ObservationValidation : public ::testing::Test {
   observation_t good = testing::Factory(14).observation(layout);
 };
 
-TEST_F(ObservationValidation, AcceptsAWellFormedObservation) { EXPECT_TRUE(validate(good, layout)); }
+TEST_F(ObservationValidation, AcceptsAWellFormedObservation) {
+  EXPECT_TRUE(validate(good, layout));
+}
 
 TEST_F(ObservationValidation, RejectsWrongJointCount) {
   auto m = good;

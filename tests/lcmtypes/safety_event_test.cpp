@@ -14,10 +14,13 @@ class SafetyEventValidation : public ::testing::Test {
   safety_event_t good = testing::Factory(16).safety_event(layout);
 };
 
-TEST_F(SafetyEventValidation, AcceptsAWellFormedEvent) { EXPECT_TRUE(validate(good, layout)); }
+TEST_F(SafetyEventValidation, AcceptsAWellFormedEvent) {
+  EXPECT_TRUE(validate(good, layout));
+}
 
 TEST_F(SafetyEventValidation, EveryCodeHasAName) {
-  for (int16_t code = 1; code <= 17; ++code) EXPECT_STRNE(safety_code_name(code), "unknown") << code;
+  for (int16_t code = 1; code <= 17; ++code)
+    EXPECT_STRNE(safety_code_name(code), "unknown") << code;
   EXPECT_STREQ(safety_code_name(0), "unknown");
   EXPECT_STREQ(safety_code_name(18), "unknown");
 }

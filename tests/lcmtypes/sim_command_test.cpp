@@ -14,7 +14,9 @@ class SimCommandValidation : public ::testing::Test {
   sim_command_t good = testing::Factory(18).sim_command(layout);
 };
 
-TEST_F(SimCommandValidation, AcceptsASetStateOfTheModelsSize) { EXPECT_TRUE(validate(good, layout)); }
+TEST_F(SimCommandValidation, AcceptsASetStateOfTheModelsSize) {
+  EXPECT_TRUE(validate(good, layout));
+}
 
 TEST_F(SimCommandValidation, RejectsASetStateOfAnotherModel) {
   auto m = good;

@@ -14,7 +14,9 @@ class TrainingStatsValidation : public ::testing::Test {
   training_stats_t good = testing::Factory(19).training_stats();
 };
 
-TEST_F(TrainingStatsValidation, AcceptsWellFormedStats) { EXPECT_TRUE(validate(good, layout)); }
+TEST_F(TrainingStatsValidation, AcceptsWellFormedStats) {
+  EXPECT_TRUE(validate(good, layout));
+}
 
 TEST_F(TrainingStatsValidation, RejectsMoreSuccessesThanAttempts) {
   auto m = make_training_stats({"recenter"});
@@ -26,7 +28,8 @@ TEST_F(TrainingStatsValidation, RejectsMoreSuccessesThanAttempts) {
 TEST_F(TrainingStatsValidation, RejectsACurrentTaskOutsideTheTasks) {
   auto m = make_training_stats({"recenter", "lift"});
   m.current_task = 2;
-  EXPECT_REJECTED(m, layout, "training_stats_t.current_task = 2: must be a task index below n_tasks = 2");
+  EXPECT_REJECTED(m, layout,
+                  "training_stats_t.current_task = 2: must be a task index below n_tasks = 2");
 }
 
 TEST_F(TrainingStatsValidation, AllowsNaNLossesButNotInfinite) {

@@ -1,0 +1,123 @@
+# Robot description: the planar pincer robot of the MTRF paper's appendix B (pincer + drawer
+# domain): a 3-link planar arm (shoulder, elbow, wrist, all revolute about z) carrying a
+# 2-finger pincer whose fingers are coupled to one revolute joint (opening angle of each finger).
+# The pincer has no hand joints: all four joints are kind arm, the pincer in its own action group.
+# Schema: docs/robot_description.md. Ranges, limits and gains are plausible choices for a
+# tabletop planar robot with small servos (the paper gives none).
+
+name: pincer
+id: pincer0
+
+rates:
+  control_hz: 1000
+  status_hz: 100
+  policy_hz: 10
+  mocap_hz: 100
+  task_phase_steps: 100
+
+# One CAN FD bus: 4 joints would not fit a classic 1 Mbit/s bus at 1 kHz (DESIGN.md §7).
+buses:
+  - name: pincer
+    interface: can0
+    protocol: can_fd
+    arbitration_bitrate_bps: 1000000
+    data_bitrate_bps: 5000000
+
+action_groups: [arm, pincer]
+
+watchdogs:
+  action_hold_ms: 200
+  action_safe_idle_ms: 2000
+  reply_missing_cycles: 5
+  overrun_consecutive_max: 20
+  overrun_single_max_periods: 5
+  mocap_stale_ms: 50
+  motor_timeout_ms: 25
+
+# The arm moves in the world x-y plane at table height; the box is thin in z.
+workspace:
+  min_m: [-0.45, -0.45, 0.00]
+  max_m: [0.45, 0.45, 0.10]
+
+models:
+  robot_mjcf: models/pincer/robot.xml
+  kinematics_mjcf: models/pincer/robot.xml
+ee_site: pincer_site
+
+joints:
+  - name: shoulder
+    kind: arm
+    action_group: arm
+    bus: pincer
+    node_id: 1
+    home_rad: 0.0
+    limits:
+      position_min_rad: -2.6
+      position_max_rad: 2.6
+      soft_margin_rad: 0.05
+      velocity_rad_s: 2.0
+      acceleration_rad_s2: 8.0
+      jerk_rad_s3: 80.0
+      torque_Nm: 6.0
+      torque_rate_Nm_s: 60.0
+      temperature_max_C: 70.0
+    gains:
+      kp_Nm_per_rad: 30.0
+      kd_Nm_s_per_rad: 1.0
+  - name: elbow
+    kind: arm
+    action_group: arm
+    bus: pincer
+    node_id: 2
+    home_rad: 1.0
+    limits:
+      position_min_rad: -2.6
+      position_max_rad: 2.6
+      soft_margin_rad: 0.05
+      velocity_rad_s: 2.5
+      acceleration_rad_s2: 10.0
+      jerk_rad_s3: 100.0
+      torque_Nm: 4.0
+      torque_rate_Nm_s: 40.0
+      temperature_max_C: 70.0
+    gains:
+      kp_Nm_per_rad: 20.0
+      kd_Nm_s_per_rad: 0.6
+  - name: wrist
+    kind: arm
+    action_group: arm
+    bus: pincer
+    node_id: 3
+    home_rad: -0.5
+    limits:
+      position_min_rad: -2.0
+      position_max_rad: 2.0
+      soft_margin_rad: 0.05
+      velocity_rad_s: 3.0
+      acceleration_rad_s2: 12.0
+      jerk_rad_s3: 120.0
+      torque_Nm: 2.0
+      torque_rate_Nm_s: 20.0
+      temperature_max_C: 70.0
+    gains:
+      kp_Nm_per_rad: 8.0
+      kd_Nm_s_per_rad: 0.2
+  - name: pincer
+    kind: arm
+    action_group: pincer
+    bus: pincer
+    node_id: 4
+    home_rad: 0.4
+    limits:
+      position_min_rad: 0.0   # closed
+      position_max_rad: 0.8   # fully open
+      soft_margin_rad: 0.02
+      velocity_rad_s: 3.0
+      acceleration_rad_s2: 20.0
+      jerk_rad_s3: 200.0
+      torque_Nm: 1.0
+      torque_rate_Nm_s: 20.0
+      temperature_max_C: 70.0
+    gains:
+      kp_Nm_per_rad: 3.0
+      kd_Nm_s_per_rad: 0.05
