@@ -1,0 +1,75 @@
+#pragma once
+// The controller mode state machine of DESIGN.md §6:
+//
+//   INIT --homing done--> IDLE --start_session--> RUNNING --action stale--> HOLD --resume--> RUNNING
+//   HOLD --action lost--> SAFE_IDLE --start_session (new id)--> IDLE --> RUNNING
+//   any --fault or estop--> FAULT (latched) --reset_fault, state inside limits--> IDLE
+//
+// Pure logic, no clock and no I/O: the caller feeds it commands, watchdog verdicts and faults
+// and reads the mode. Every call is RT-safe (no allocation) and reports the resulting
+// transition, if any, as an Event appended to `events`. What each mode does to the joints
+// (holding, low gains, damping) is the controller's job; docs/safety.md lists both.
+
+#include <cstdint>
+
+#include "mtrf/safety/event_list.hpp"
+#include "mtrf/safety/types.hpp"
+
+namespace mtrf::safety {
+
+// command_t.VERB_* values.
+enum class Verb : int8_t {
+  StartSession = 1,
+  Resume = 2,
+  Hold = 3,
+  ResetFault = 4,
+  Estop = 5,
+  Shutdown = 6,
+};
+
+// What happened to a command. Refusals are negative, like errors; the controller counts them.
+enum class CommandResult : int8_t {
+  Accepted = 0,             // mode changed (or the request was already satisfied)
+  RefusedMode = -1,         // not allowed in the current mode
+  RefusedSession = -2,      // names another session than the running one / an id already used
+  RefusedOutsideLimits = -3,  // reset_fault while the measured state is still outside limits
+  RefusedUnknownVerb = -4,
+};
+const char* to_string(CommandResult result);
+
+// Verdict of the action watchdog for this cycle (see watchdogs.hpp).
+enum class ActionAge : int8_t { Fresh, Stale, Lost };
+
+class ModeMachine {
+ public:
+  Mode mode() const { return mode_; }
+  int64_t session_id() const { return session_id_; }  // 0: none
+  uint64_t fault_bits() const { return fault_bits_; }  // latched causes of FAULT
+  bool shutdown_requested() const { return shutdown_requested_; }
+
+  // INIT -> IDLE once the joints reached home. Ignored in other modes.
+  void homing_done_rt(EventList& events);
+
+  // A validated command. `state_within_limits` is the hard-limit monitor's verdict on the
+  // measured state (only reset_fault uses it).
+  CommandResult command_rt(Verb verb, int64_t session_id, bool state_within_limits,
+                           EventList& events);
+
+  // RUNNING -> HOLD when Stale, HOLD -> SAFE_IDLE when Lost (RUNNING -> HOLD -> SAFE_IDLE in one
+  // call if an action was never fresh for the whole safe-idle timeout).
+  void action_age_rt(ActionAge age, EventList& events);
+
+  // Latches FAULT with `event.code` (any mode). Re-faulting adds the cause to fault_bits.
+  void fault_rt(const Event& cause, EventList& events);
+
+ private:
+  void transition_rt(Mode to, FaultCode cause, Reaction reaction, EventList& events);
+
+  Mode mode_ = Mode::Init;
+  int64_t session_id_ = 0;
+  int64_t last_session_id_ = 0;  // session ids must increase: an old session cannot come back
+  uint64_t fault_bits_ = 0;
+  bool shutdown_requested_ = false;
+};
+
+}  // namespace mtrf::safety

@@ -1,0 +1,102 @@
+#include "mtrf/safety/mode_machine.hpp"
+
+namespace mtrf::safety {
+
+const char* to_string(CommandResult result) {
+  switch (result) {
+    case CommandResult::Accepted: return "accepted";
+    case CommandResult::RefusedMode: return "refused: not allowed in this mode";
+    case CommandResult::RefusedSession: return "refused: wrong or reused session id";
+    case CommandResult::RefusedOutsideLimits: return "refused: state still outside limits";
+    case CommandResult::RefusedUnknownVerb: return "refused: unknown verb";
+  }
+  return "unknown";
+}
+
+void ModeMachine::transition_rt(Mode to, FaultCode cause, Reaction reaction, EventList& events) {
+  if (to == mode_) return;
+  Event e;
+  e.code = cause;
+  e.reaction = reaction;
+  e.mode_before = mode_;
+  e.mode_after = to;
+  mode_ = to;
+  if (cause != FaultCode::None) events.push_rt(e);
+}
+
+void ModeMachine::homing_done_rt(EventList& events) {
+  if (mode_ == Mode::Init) transition_rt(Mode::Idle, FaultCode::None, Reaction::None, events);
+}
+
+CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, bool state_within_limits,
+                                      EventList& events) {
+  switch (verb) {
+    case Verb::StartSession:
+      if (mode_ != Mode::Idle && mode_ != Mode::SafeIdle) return CommandResult::RefusedMode;
+      if (session_id <= last_session_id_) return CommandResult::RefusedSession;
+      if (mode_ == Mode::SafeIdle) transition_rt(Mode::Idle, FaultCode::None, Reaction::None, events);
+      session_id_ = session_id;
+      last_session_id_ = session_id;
+      transition_rt(Mode::Running, FaultCode::None, Reaction::None, events);
+      return CommandResult::Accepted;
+
+    case Verb::Resume:
+      if (mode_ == Mode::Running && session_id == session_id_) return CommandResult::Accepted;
+      if (mode_ != Mode::Hold) return CommandResult::RefusedMode;
+      if (session_id != session_id_) return CommandResult::RefusedSession;
+      transition_rt(Mode::Running, FaultCode::None, Reaction::None, events);
+      return CommandResult::Accepted;
+
+    case Verb::Hold:
+      if (mode_ == Mode::Hold) return CommandResult::Accepted;
+      if (mode_ != Mode::Running) return CommandResult::RefusedMode;
+      if (session_id != session_id_) return CommandResult::RefusedSession;
+      transition_rt(Mode::Hold, FaultCode::None, Reaction::Hold, events);
+      return CommandResult::Accepted;
+
+    case Verb::ResetFault:
+      if (mode_ != Mode::Fault) return CommandResult::RefusedMode;
+      if (!state_within_limits) return CommandResult::RefusedOutsideLimits;
+      fault_bits_ = 0;
+      session_id_ = 0;
+      transition_rt(Mode::Idle, FaultCode::None, Reaction::None, events);
+      return CommandResult::Accepted;
+
+    case Verb::Estop: {
+      Event cause;
+      cause.code = FaultCode::Estop;
+      fault_rt(cause, events);
+      return CommandResult::Accepted;
+    }
+
+    case Verb::Shutdown:
+      shutdown_requested_ = true;
+      return CommandResult::Accepted;
+  }
+  return CommandResult::RefusedUnknownVerb;
+}
+
+void ModeMachine::action_age_rt(ActionAge age, EventList& events) {
+  if (age == ActionAge::Fresh) return;
+  if (mode_ == Mode::Running) {
+    transition_rt(Mode::Hold, FaultCode::ActionTimeout, Reaction::Hold, events);
+  }
+  if (mode_ == Mode::Hold && age == ActionAge::Lost) {
+    session_id_ = 0;  // the session is over; the host must start a new one
+    transition_rt(Mode::SafeIdle, FaultCode::ActionLost, Reaction::SafeIdle, events);
+  }
+}
+
+void ModeMachine::fault_rt(const Event& cause, EventList& events) {
+  fault_bits_ |= fault_bit(cause.code);
+  if (mode_ == Mode::Fault) return;
+  Event e = cause;
+  e.reaction = Reaction::Fault;
+  e.mode_before = mode_;
+  e.mode_after = Mode::Fault;
+  e.active = true;
+  mode_ = Mode::Fault;
+  events.push_rt(e);
+}
+
+}  // namespace mtrf::safety
