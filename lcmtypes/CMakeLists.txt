@@ -39,10 +39,11 @@ add_library(mtrf_lcmtypes
   src/safety_event.cpp
   src/mocap.cpp
   src/sim_command.cpp
-  src/training_stats.cpp)
+  src/training_stats.cpp
+  src/auth.cpp)
 add_library(mtrf::lcmtypes ALIAS mtrf_lcmtypes)
 target_include_directories(mtrf_lcmtypes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mtrf_lcmtypes PUBLIC mtrf_lcmtypes_generated PRIVATE mtrf::options)
+target_link_libraries(mtrf_lcmtypes PUBLIC mtrf_lcmtypes_generated PRIVATE OpenSSL::Crypto mtrf::options)
 
 # Java types jar for lcm-spy and Java tools: <build>/java/mtrf_lcmtypes.jar.
 add_jar(mtrf_lcmtypes_jar

@@ -11,6 +11,7 @@ mtrf_add_gtest(lcmtypes_tests
     mocap_test.cpp
     sim_command_test.cpp
     training_stats_test.cpp
+    auth_test.cpp
   LIBS mtrf::lcmtypes
   LABELS unit)
 
