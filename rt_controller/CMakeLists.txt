@@ -3,11 +3,12 @@
 add_library(mtrf_rt_controller
   src/config_check.cpp
   src/cycle_stats.cpp
+  src/inbound.cpp
   src/rt_setup.cpp)
 add_library(mtrf::rt_controller ALIAS mtrf_rt_controller)
 target_include_directories(mtrf_rt_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mtrf_rt_controller
-  PUBLIC mtrf::safety mtrf::hw mtrf::robot_bindings Threads::Threads
+  PUBLIC mtrf::safety mtrf::hw mtrf::lcmtypes mtrf::robot_bindings Threads::Threads
   PRIVATE mtrf::options)
 
 add_executable(rt_controller src/main.cpp)
