@@ -2,6 +2,9 @@
 # jerk-limited trajectory limiter lives in include/mtrf/rt_controller/limiter.hpp.
 add_library(mtrf_rt_controller
   src/config_check.cpp
+  src/controller.cpp
+  src/controller_config.cpp
+  src/joint_bus.cpp
   src/cycle_stats.cpp
   src/inbound.cpp
   src/rt_setup.cpp)

@@ -115,6 +115,17 @@ bool HardLimitMonitor::check_rt(const double* q_rad, const double* qd_rad_s,
   return ok;
 }
 
+bool HardLimitMonitor::inside_rt(const double* q_rad, const double* qd_rad_s,
+                                 const double* temperature_C) const {
+  for (std::size_t j = 0; j < limits_.size(); ++j) {
+    const JointLimits& l = limits_[j];
+    if (!(q_rad[j] >= l.position_min_rad && q_rad[j] <= l.position_max_rad)) return false;
+    if (!(std::abs(qd_rad_s[j]) <= l.velocity_rad_s * rules_.velocity_fault_factor)) return false;
+    if (!(temperature_C[j] <= l.temperature_max_C)) return false;
+  }
+  return true;
+}
+
 TorqueLimiter::TorqueLimiter(std::vector<JointLimits> limits, double dt_s)
     : limits_(std::move(limits)),
       dt_s_(dt_s),

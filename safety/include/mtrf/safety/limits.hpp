@@ -56,6 +56,9 @@ class HardLimitMonitor {
   // false with the first violation in `fault` (code, joint, measured, limit).
   bool check_rt(const double* q_rad, const double* qd_rad_s, const double* temperature_C,
                 Event& fault);
+  // Position, velocity and temperature only, without touching the spike history: "is the robot
+  // inside its limits now?" (reset_fault's precondition).
+  bool inside_rt(const double* q_rad, const double* qd_rad_s, const double* temperature_C) const;
   // Forget the previous position (after a reset or a bus outage) so no spike is reported.
   void reset_history_rt() { have_previous_ = false; }
 

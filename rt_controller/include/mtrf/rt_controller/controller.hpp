@@ -1,0 +1,173 @@
+#pragma once
+// The RT core of rt_controller: one call of step_rt() is one control cycle (DESIGN.md §4, §6):
+//
+//   read replies -> check measured state (hard limits, reply and motor watchdogs) -> apply
+//   commands -> take the newest joint targets -> soft limits -> trajectory limiter -> joint PD
+//   + gravity feed-forward -> torque and torque-rate clamps -> write commands -> hand state,
+//   events and cycle samples to the comms thread.
+//
+// Before any valid target arrives (and in every mode but RUNNING) the controller holds: INIT
+// homes to the description's home pose from the measured positions, IDLE holds its targets,
+// HOLD brakes to a stop within the limiter's limits, SAFE_IDLE holds with low gains, FAULT
+// damps only. step_rt() allocates nothing, takes no lock, logs nothing and does no I/O other
+// than the bus (tests/rt_controller counts allocations over 10 000 cycles).
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "mtrf/hw/codec.hpp"
+#include "mtrf/rt_controller/cycle_stats.hpp"
+#include "mtrf/rt_controller/gravity.hpp"
+#include "mtrf/rt_controller/joint_bus.hpp"
+#include "mtrf/rt_controller/limiter.hpp"
+#include "mtrf/rt_controller/spsc.hpp"
+#include "mtrf/safety/limits.hpp"
+#include "mtrf/safety/mode_machine.hpp"
+#include "mtrf/safety/watchdogs.hpp"
+
+namespace mtrf::rt {
+
+inline constexpr int kMaxJoints = 64;  // capacity of the fixed-size exchange structs
+
+template <class T>
+using JointArray = std::array<T, kMaxJoints>;
+
+// Per-joint settings the RT core needs (SI units), filled from the robot description.
+struct JointConfig {
+  safety::JointLimits limits;
+  double acceleration_rad_s2 = 0;
+  double jerk_rad_s3 = 0;
+  double kp_Nm_per_rad = 0;
+  double kd_Nm_s_per_rad = 0;
+  double home_rad = 0;
+  bool arm = false;  // gets gravity feed-forward
+};
+
+struct ControllerConfig {
+  double period_s = 0.001;
+  std::vector<JointConfig> joints;
+  double action_hold_s = 0.2;
+  double action_safe_idle_s = 2.0;
+  int reply_missing_cycles = 5;
+  int overrun_consecutive_max = 20;
+  int overrun_single_max_periods = 5;
+  safety::LimitRules limit_rules;
+  double safe_idle_gain_scale = 0.2;   // SAFE_IDLE: kp, kd scaled down (DESIGN.md §6: low gains)
+  double homed_tolerance_rad = 0.01;   // INIT -> IDLE once every joint is this close to home
+  double homed_tolerance_rad_s = 0.05;  // ... and this slow
+  int startup_listen_cycles = 5;       // cycles of zero commands before ENABLE (protocol §8)
+};
+
+// Comms -> RT: joint targets from one accepted action (after IK), newest wins.
+struct TargetSet {
+  int64_t session_id = 0;
+  int64_t action_seq = -1;
+  int64_t received_ns = 0;            // controller monotonic clock at acceptance
+  JointArray<double> q_target_rad{};  // description order
+  JointArray<uint8_t> follow{};       // 1: the joint follows this action; 0: keeps its target
+};
+
+// Comms -> RT: a validated command.
+struct CommandRequest {
+  safety::Verb verb = safety::Verb::Hold;
+  int64_t session_id = 0;
+};
+
+// RT -> comms: the controller's state after a cycle.
+struct StateSnapshot {
+  int64_t cycle = 0;
+  int64_t now_ns = 0;
+  safety::Mode mode = safety::Mode::Init;
+  int64_t session_id = 0;
+  uint64_t fault_bits = 0;
+  int64_t action_seq_applied = -1;
+  int64_t action_age_ns = -1;
+  int worst_reply_joint = -1;
+  int worst_reply_missing_cycles = 0;
+  bool shutdown_requested = false;
+  int64_t commands_refused = 0;
+  int64_t last_command_result = 0;  // safety::CommandResult of the newest command
+  JointArray<double> q_rad{}, qd_rad_s{}, tau_Nm{}, temperature_C{};
+  JointArray<double> q_setpoint_rad{}, tau_command_Nm{};
+  JointArray<uint8_t> motor_faults{};
+};
+
+struct ControllerChannels {
+  Mailbox<TargetSet> targets;           // comms -> RT
+  Ring<CommandRequest, 16> commands;    // comms -> RT
+  Mailbox<StateSnapshot> state;         // RT -> comms
+  Ring<safety::Event, 256> events;      // RT -> comms
+  Ring<CycleSample, 4096> samples;      // RT -> comms
+};
+
+class Controller {
+ public:
+  // Throws std::invalid_argument naming the joint or field when the config is unusable.
+  Controller(ControllerConfig config, JointBus& bus, GravityModel& gravity, ControllerChannels& channels);
+
+  // One control cycle. now_ns: monotonic time of this cycle (virtual in lockstep);
+  // lateness_ns: how late the previous cycle finished relative to its deadline (0 in lockstep);
+  // sample: this cycle's timing, pushed to the comms thread.
+  void step_rt(int64_t now_ns, int64_t lateness_ns, const CycleSample& sample) noexcept;
+
+  safety::Mode mode() const { return modes_.mode(); }
+  const StateSnapshot& last_state() const { return state_; }
+
+ private:
+  enum class Startup : uint8_t { Listening, Enabling, Running };
+
+  void read_and_check_rt(int64_t now_ns, int64_t lateness_ns);
+  void apply_commands_rt(int64_t now_ns);
+  void apply_targets_rt(int64_t now_ns);
+  void choose_limiter_target_rt();
+  void compute_torques_rt();
+  void reseed_from_measured_rt();
+  void fault_rt(const safety::Event& e);
+  void flush_events_rt();
+
+  ControllerConfig config_;
+  std::size_t n_;
+  JointBus* bus_;
+  GravityModel* gravity_;
+  ControllerChannels* channels_;
+
+  safety::ModeMachine modes_;
+  safety::SoftLimits soft_;
+  safety::HardLimitMonitor hard_;
+  safety::TorqueLimiter torque_;
+  safety::ActionWatchdog action_watchdog_;
+  safety::ReplyWatchdog reply_watchdog_;
+  safety::DeadlineMonitor deadline_;
+  safety::EventList events_;
+
+  Limiter<Dynamic> limiter_;
+  Limiter<Dynamic>::Input lim_in_;
+  Limiter<Dynamic>::Output lim_out_;
+
+  Startup startup_ = Startup::Listening;
+  int startup_cycles_ = 0;
+  bool seeded_ = false;           // setpoint seeded from measured positions
+  safety::Mode last_mode_ = safety::Mode::Init;
+
+  std::vector<hw::JointReply> replies_;
+  std::vector<hw::JointCommand> commands_;
+  std::unique_ptr<bool[]> replied_;
+  std::unique_ptr<bool[]> ever_replied_;
+  std::unique_ptr<bool[]> enable_acked_;
+  std::vector<double> q_, qd_, tau_measured_, temperature_;
+  std::vector<double> hold_target_;    // the target in every mode but RUNNING
+  std::vector<double> action_target_;  // the newest accepted action's targets (soft-clamped)
+  std::vector<double> tau_g_, tau_;
+  std::vector<uint8_t> motor_faults_;
+  TargetSet incoming_;
+  CommandRequest request_;
+  StateSnapshot state_;
+  int64_t action_seq_applied_ = -1;
+  int64_t commands_refused_ = 0;
+  int64_t last_command_result_ = 0;
+  int64_t cycle_ = 0;
+};
+
+}  // namespace mtrf::rt

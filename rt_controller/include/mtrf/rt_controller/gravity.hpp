@@ -1,0 +1,26 @@
+#pragma once
+// Gravity feed-forward for the joint PD (DESIGN.md §6): tau_g(q) such that holding still needs
+// no position error. The RT thread calls it every cycle: implementations must not allocate.
+
+namespace mtrf::rt {
+
+class GravityModel {
+ public:
+  virtual ~GravityModel() = default;
+  // q_rad and tau_Nm span every joint of the robot description (description order).
+  virtual void gravity_rt(const double* q_rad, double* tau_Nm) noexcept = 0;
+};
+
+// No feed-forward (a robot whose joints carry no gravity load, or tests).
+class NoGravity final : public GravityModel {
+ public:
+  explicit NoGravity(int n_joints) : n_(n_joints) {}
+  void gravity_rt(const double* /*q_rad*/, double* tau_Nm) noexcept override {
+    for (int j = 0; j < n_; ++j) tau_Nm[j] = 0.0;
+  }
+
+ private:
+  int n_;
+};
+
+}  // namespace mtrf::rt

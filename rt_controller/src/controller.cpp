@@ -1,0 +1,351 @@
+#include "mtrf/rt_controller/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace mtrf::rt {
+namespace {
+
+std::vector<safety::JointLimits> limits_of(const ControllerConfig& c) {
+  std::vector<safety::JointLimits> out;
+  for (const JointConfig& j : c.joints) out.push_back(j.limits);
+  return out;
+}
+
+int64_t to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+
+const ControllerConfig& checked(const ControllerConfig& c, const JointBus& bus) {
+  if (c.joints.empty() || c.joints.size() > kMaxJoints) {
+    throw std::invalid_argument("Controller: " + std::to_string(c.joints.size()) +
+                                " joints; supported 1.." + std::to_string(kMaxJoints));
+  }
+  if (c.joints.size() != bus.joint_count()) {
+    throw std::invalid_argument("Controller: " + std::to_string(c.joints.size()) +
+                                " joints but the bus layout has " + std::to_string(bus.joint_count()));
+  }
+  if (!(c.period_s > 0)) throw std::invalid_argument("Controller: period_s must be > 0");
+  for (std::size_t j = 0; j < c.joints.size(); ++j) {
+    const JointConfig& jc = c.joints[j];
+    const std::string at = "Controller: joint " + std::to_string(j) + ": ";
+    if (!(jc.acceleration_rad_s2 > 0) || !(jc.jerk_rad_s3 > 0)) {
+      throw std::invalid_argument(at + "acceleration and jerk limits must be > 0");
+    }
+    if (!(jc.kp_Nm_per_rad >= 0) || !(jc.kd_Nm_s_per_rad >= 0)) {
+      throw std::invalid_argument(at + "gains must be >= 0");
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gravity,
+                       ControllerChannels& channels)
+    : config_(checked(config, bus)),
+      n_(config_.joints.size()),
+      bus_(&bus),
+      gravity_(&gravity),
+      channels_(&channels),
+      soft_(limits_of(config_)),
+      hard_(limits_of(config_), config_.limit_rules, config_.period_s),
+      torque_(limits_of(config_), config_.period_s),
+      action_watchdog_(to_ns(config_.action_hold_s), to_ns(config_.action_safe_idle_s)),
+      reply_watchdog_(static_cast<int>(n_), config_.reply_missing_cycles),
+      deadline_(to_ns(config_.period_s), config_.overrun_consecutive_max,
+                config_.overrun_single_max_periods),
+      limiter_(n_, config_.period_s),
+      lim_in_(n_),
+      lim_out_(n_),
+      replies_(n_),
+      commands_(n_),
+      replied_(new bool[n_]()),
+      ever_replied_(new bool[n_]()),
+      enable_acked_(new bool[n_]()),
+      q_(n_, 0.0),
+      qd_(n_, 0.0),
+      tau_measured_(n_, 0.0),
+      temperature_(n_, 0.0),
+      hold_target_(n_, 0.0),
+      action_target_(n_, 0.0),
+      tau_g_(n_, 0.0),
+      tau_(n_, 0.0),
+      motor_faults_(n_, 0) {
+  for (std::size_t j = 0; j < n_; ++j) {
+    const JointConfig& jc = config_.joints[j];
+    lim_in_.max_velocity[j] = jc.limits.velocity_rad_s;
+    lim_in_.max_acceleration[j] = jc.acceleration_rad_s2;
+    lim_in_.max_jerk[j] = jc.jerk_rad_s3;
+  }
+}
+
+void Controller::fault_rt(const safety::Event& e) { modes_.fault_rt(e, events_); }
+
+void Controller::reseed_from_measured_rt() {
+  for (std::size_t j = 0; j < n_; ++j) {
+    lim_in_.current_position[j] = q_[j];
+    lim_in_.current_velocity[j] = 0.0;
+    lim_in_.current_acceleration[j] = 0.0;
+    lim_out_.new_position[j] = q_[j];
+    lim_out_.new_velocity[j] = 0.0;
+    lim_out_.new_acceleration[j] = 0.0;
+    hold_target_[j] = q_[j];
+    action_target_[j] = q_[j];
+  }
+  limiter_.reset();
+  hard_.reset_history_rt();
+  seeded_ = true;
+}
+
+void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
+  std::fill(replied_.get(), replied_.get() + n_, false);
+  bus_->read_rt(replies_, std::span<bool>(replied_.get(), n_), std::span<bool>(enable_acked_.get(), n_));
+  bool all_seen = true;
+  for (std::size_t j = 0; j < n_; ++j) {
+    if (replied_[j]) {
+      const hw::JointReply& r = replies_[j];
+      q_[j] = r.position_rad;
+      qd_[j] = r.velocity_rad_s;
+      tau_measured_[j] = r.torque_Nm;
+      temperature_[j] = r.temperature_C;
+      motor_faults_[j] = r.faults;
+      ever_replied_[j] = true;
+    }
+    all_seen = all_seen && ever_replied_[j];
+  }
+
+  switch (startup_) {
+    case Startup::Listening:
+      // Protocol §8: listen with zero commands until every joint answered, then enable.
+      if (all_seen && ++startup_cycles_ >= config_.startup_listen_cycles) {
+        bus_->broadcast_rt(hw::protocol::Verb::kEnable);
+        startup_ = Startup::Enabling;
+        startup_cycles_ = 0;
+      }
+      return;
+    case Startup::Enabling: {
+      bool all_enabled = true;
+      for (std::size_t j = 0; j < n_; ++j) all_enabled = all_enabled && enable_acked_[j];
+      if (all_enabled) {
+        reseed_from_measured_rt();
+        startup_ = Startup::Running;
+      } else if (++startup_cycles_ % 100 == 0) {
+        bus_->broadcast_rt(hw::protocol::Verb::kEnable);  // lost acks: ask again every 100 cycles
+      }
+      return;
+    }
+    case Startup::Running:
+      break;
+  }
+
+  safety::Event e;
+  if (reply_watchdog_.on_cycle_rt(replied_.get(), e) >= 0) fault_rt(e);
+  for (std::size_t j = 0; j < n_; ++j) {
+    constexpr uint8_t kBad = hw::protocol::fault::kLatchedMask | hw::protocol::fault::kDisabled;
+    if ((motor_faults_[j] & kBad) != 0) {
+      e = safety::Event{};
+      e.code = safety::FaultCode::MotorFault;
+      e.joint = static_cast<int32_t>(j);
+      e.measured = motor_faults_[j];
+      fault_rt(e);
+      break;
+    }
+  }
+  if (!hard_.check_rt(q_.data(), qd_.data(), temperature_.data(), e)) fault_rt(e);
+  if (deadline_.on_cycle_rt(lateness_ns, e)) fault_rt(e);
+  for (std::size_t b = 0; b < bus_->bus_count(); ++b) {
+    if (bus_->bus(b).state_rt() == hw::BusState::kBusOff) {
+      e = safety::Event{};
+      e.code = safety::FaultCode::BusOff;
+      e.measured = static_cast<double>(b);
+      fault_rt(e);
+    }
+  }
+}
+
+void Controller::apply_commands_rt(int64_t now_ns) {
+  while (channels_->commands.pop(request_)) {
+    // reset_fault needs the measured state inside every hard limit and no motor fault now.
+    // Latched motor faults (COMMAND_TIMEOUT after a fault's damping, ...) are cleared by the
+    // reset itself, so only the measured state and fresh replies count here.
+    bool inside = startup_ == Startup::Running &&
+                  hard_.inside_rt(q_.data(), qd_.data(), temperature_.data());
+    for (std::size_t j = 0; j < n_ && inside; ++j) inside = replied_[j];
+    const safety::Mode before = modes_.mode();
+    const bool starting = request_.verb == safety::Verb::StartSession || request_.verb == safety::Verb::Resume;
+    const safety::CommandResult r =
+        starting && startup_ != Startup::Running
+            ? safety::CommandResult::RefusedMode  // motors not enabled yet
+            : modes_.command_rt(request_.verb, request_.session_id, inside, events_);
+    last_command_result_ = static_cast<int64_t>(r);
+    if (r != safety::CommandResult::Accepted) {
+      ++commands_refused_;
+      continue;
+    }
+    if (request_.verb == safety::Verb::StartSession || request_.verb == safety::Verb::Resume) {
+      action_watchdog_.arm_rt(now_ns);
+      if (request_.verb == safety::Verb::StartSession) action_target_ = hold_target_;
+    }
+    if (request_.verb == safety::Verb::ResetFault && before == safety::Mode::Fault) {
+      // Motors may have latched COMMAND_TIMEOUT or other faults: ENABLE clears those whose cause
+      // is gone (protocol §8); the targets are re-seeded from the measured state once every
+      // joint acknowledged, exactly as at start-up, so nothing jumps.
+      std::fill(enable_acked_.get(), enable_acked_.get() + n_, false);
+      bus_->broadcast_rt(hw::protocol::Verb::kEnable);
+      startup_ = Startup::Enabling;
+      startup_cycles_ = 0;
+    }
+  }
+}
+
+void Controller::apply_targets_rt(int64_t now_ns) {
+  const safety::Mode mode = modes_.mode();
+  if (channels_->targets.read(incoming_) && incoming_.session_id == modes_.session_id() &&
+      incoming_.session_id != 0 && (mode == safety::Mode::Running || mode == safety::Mode::Hold)) {
+    action_watchdog_.on_valid_action_rt(incoming_.received_ns);
+    // A set with a non-finite value is refused whole (SoftLimits) and the old targets stay.
+    JointArray<double> wanted{};
+    for (std::size_t j = 0; j < n_; ++j) {
+      wanted[j] = incoming_.follow[j] != 0 ? incoming_.q_target_rad[j] : action_target_[j];
+    }
+    if (soft_.clamp_rt(wanted.data(), mode, events_) >= 0) {
+      std::copy(wanted.begin(), wanted.begin() + static_cast<std::ptrdiff_t>(n_), action_target_.begin());
+      action_seq_applied_ = incoming_.action_seq;
+    }
+  }
+  if (startup_ == Startup::Running) modes_.action_age_rt(action_watchdog_.check_rt(now_ns), events_);
+}
+
+void Controller::choose_limiter_target_rt() {
+  const safety::Mode mode = modes_.mode();
+  if (mode != last_mode_) {
+    if (mode == safety::Mode::Hold) {
+      // Brake: aim where a jerk-limited stop from the current setpoint ends (v|v|/2A + vA/2J),
+      // so the limiter decelerates within its limits and does not swing back.
+      for (std::size_t j = 0; j < n_; ++j) {
+        const double v = lim_out_.new_velocity[j];
+        const double a_max = config_.joints[j].acceleration_rad_s2;
+        const double j_max = config_.joints[j].jerk_rad_s3;
+        hold_target_[j] = lim_out_.new_position[j] + v * std::abs(v) / (2 * a_max) + v * a_max / (2 * j_max);
+      }
+      std::vector<double>& t = hold_target_;
+      if (soft_.clamp_rt(t.data(), mode, events_) < 0) {
+        std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), t.begin());
+      }
+    } else if (mode == safety::Mode::SafeIdle || mode == safety::Mode::Idle) {
+      if (last_mode_ != safety::Mode::Init) {
+        std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), hold_target_.begin());
+      }
+    }
+    last_mode_ = mode;
+  }
+  if (startup_ != Startup::Running || mode == safety::Mode::Fault) return;
+
+  for (std::size_t j = 0; j < n_; ++j) {
+    lim_in_.target_position[j] = mode == safety::Mode::Running ? action_target_[j]
+                                 : mode == safety::Mode::Init  ? config_.joints[j].home_rad
+                                                               : hold_target_[j];
+  }
+  const LimiterResult r = limiter_.update_rt(lim_in_, lim_out_);
+  if (is_error(r)) {
+    // Cannot happen with clamped finite targets; hold the setpoint rather than move on it.
+    for (std::size_t j = 0; j < n_; ++j) {
+      lim_out_.new_position[j] = lim_in_.current_position[j];
+      lim_out_.new_velocity[j] = 0.0;
+      lim_out_.new_acceleration[j] = 0.0;
+    }
+  }
+  lim_in_.current_position = lim_out_.new_position;
+  lim_in_.current_velocity = lim_out_.new_velocity;
+  lim_in_.current_acceleration = lim_out_.new_acceleration;
+
+  if (mode == safety::Mode::Init && r == LimiterResult::Finished) {
+    bool home = true;
+    for (std::size_t j = 0; j < n_ && home; ++j) {
+      home = std::abs(q_[j] - config_.joints[j].home_rad) <= config_.homed_tolerance_rad &&
+             std::abs(qd_[j]) <= config_.homed_tolerance_rad_s;
+    }
+    if (home) {
+      modes_.homing_done_rt(events_);
+      for (std::size_t j = 0; j < n_; ++j) hold_target_[j] = config_.joints[j].home_rad;
+      last_mode_ = modes_.mode();
+    }
+  }
+}
+
+void Controller::compute_torques_rt() {
+  const safety::Mode mode = modes_.mode();
+  if (startup_ != Startup::Running) {
+    for (std::size_t j = 0; j < n_; ++j) {
+      commands_[j] = hw::JointCommand{q_[j], 0.0, 0.0, 0.0, 0.0};
+      tau_[j] = 0.0;
+    }
+    torque_.reset_rt(tau_.data());
+    return;
+  }
+  if (mode == safety::Mode::Fault) {
+    // Damping only; the setpoint follows the measured state so a reset starts where the robot is.
+    for (std::size_t j = 0; j < n_; ++j) tau_[j] = -config_.joints[j].kd_Nm_s_per_rad * qd_[j];
+    reseed_from_measured_rt();
+  } else {
+    gravity_->gravity_rt(q_.data(), tau_g_.data());
+    const double scale = mode == safety::Mode::SafeIdle ? config_.safe_idle_gain_scale : 1.0;
+    for (std::size_t j = 0; j < n_; ++j) {
+      const JointConfig& jc = config_.joints[j];
+      tau_[j] = scale * jc.kp_Nm_per_rad * (lim_out_.new_position[j] - q_[j]) +
+                scale * jc.kd_Nm_s_per_rad * (lim_out_.new_velocity[j] - qd_[j]) +
+                (jc.arm ? tau_g_[j] : 0.0);
+    }
+  }
+  torque_.clamp_rt(tau_.data(), mode, events_);
+  for (std::size_t j = 0; j < n_; ++j) {
+    commands_[j] = hw::JointCommand{lim_out_.new_position[j], lim_out_.new_velocity[j], 0.0, 0.0, tau_[j]};
+  }
+}
+
+void Controller::flush_events_rt() {
+  for (const safety::Event& e : events_) channels_->events.push(e);
+  events_.clear_rt();
+}
+
+void Controller::step_rt(int64_t now_ns, int64_t lateness_ns, const CycleSample& sample) noexcept {
+  events_.clear_rt();
+  read_and_check_rt(now_ns, lateness_ns);
+  apply_commands_rt(now_ns);
+  apply_targets_rt(now_ns);
+  choose_limiter_target_rt();
+  compute_torques_rt();
+  bus_->write_rt(commands_);
+
+  ++cycle_;
+  state_.cycle = cycle_;
+  state_.now_ns = now_ns;
+  state_.mode = modes_.mode();
+  state_.session_id = modes_.session_id();
+  state_.fault_bits = modes_.fault_bits();
+  state_.action_seq_applied = action_seq_applied_;
+  state_.action_age_ns = action_watchdog_.age_ns(now_ns);
+  state_.worst_reply_joint = reply_watchdog_.worst_joint();
+  state_.worst_reply_missing_cycles =
+      state_.worst_reply_joint >= 0 ? reply_watchdog_.missing_cycles(state_.worst_reply_joint) : 0;
+  state_.shutdown_requested = modes_.shutdown_requested();
+  state_.commands_refused = commands_refused_;
+  state_.last_command_result = last_command_result_;
+  for (std::size_t j = 0; j < n_; ++j) {
+    state_.q_rad[j] = q_[j];
+    state_.qd_rad_s[j] = qd_[j];
+    state_.tau_Nm[j] = tau_measured_[j];
+    state_.temperature_C[j] = temperature_[j];
+    state_.q_setpoint_rad[j] = lim_out_.new_position[j];
+    state_.tau_command_Nm[j] = tau_[j];
+    state_.motor_faults[j] = motor_faults_[j];
+  }
+  channels_->state.write(state_);
+  flush_events_rt();
+  CycleSample s = sample;
+  s.cycle = cycle_;
+  channels_->samples.push(s);
+}
+
+}  // namespace mtrf::rt

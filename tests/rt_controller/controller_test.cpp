@@ -1,0 +1,274 @@
+// The RT core end to end on the loopback bus with the virtual motor firmware and a simple plant
+// (loopback_rig.hpp). Each test states a behaviour of DESIGN.md §6 / docs/safety.md and checks
+// its deadline in control cycles (1 ms).
+
+#include "mtrf/rt_controller/controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "loopback_rig.hpp"
+
+namespace mtrf::rt {
+namespace {
+
+using safety::FaultCode;
+using safety::Mode;
+using safety::Verb;
+using testing::LoopbackRig;
+
+bool has_event(const std::vector<safety::Event>& events, FaultCode code) {
+  return std::any_of(events.begin(), events.end(), [&](const auto& e) { return e.code == code; });
+}
+
+TEST(Controller, StartsLimpEnablesHomesAndReachesIdle) {
+  LoopbackRig rig;
+  rig.q[0] = 0.3;  // start away from home
+  rig.q[8] = 0.5;
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Init);
+  EXPECT_FALSE(rig.firmware->enabled(0)) << "the controller listens before enabling";
+  const double t = rig.run_until([&] { return rig.mode() == Mode::Idle; }, 30.0);
+  ASSERT_GT(t, 0.0) << "never homed";
+  EXPECT_TRUE(rig.firmware->enabled(0));
+  const auto home = rig.home();
+  for (std::size_t j = 0; j < rig.n; ++j) {
+    EXPECT_NEAR(rig.q[j], home[j], rig.config.homed_tolerance_rad) << rig.description.joints[j].name;
+  }
+}
+
+TEST(Controller, RefusesASessionUntilHomed) {
+  LoopbackRig rig;
+  rig.cycle();
+  rig.command(Verb::StartSession, 1);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Init);
+  EXPECT_GT(rig.state().commands_refused, 0);
+}
+
+class RunningController : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(rig.bring_up());
+    rig.command(Verb::StartSession, 1);
+    rig.cycle();
+    ASSERT_EQ(rig.mode(), Mode::Running);
+    rig.events();
+  }
+  // Sends `target` at the policy rate (every 100 cycles) for `seconds`.
+  void follow(const std::vector<double>& target, double seconds) {
+    const auto cycles = static_cast<int>(seconds * 1000);
+    for (int i = 0; i < cycles; ++i) {
+      if (i % 100 == 0) rig.target(target, 1, seq++);
+      rig.cycle();
+    }
+  }
+  LoopbackRig rig;
+  int64_t seq = 0;
+};
+
+TEST_F(RunningController, FollowsTheSessionsTargetsWithinLimits) {
+  std::vector<double> target = rig.home();
+  for (std::size_t j = 7; j < rig.n; ++j) target[j] += 0.2;  // every hand joint
+  target[3] -= 0.3;                                         // one arm joint
+  double max_v_ratio = 0;
+  const auto cycles = 4000;
+  for (int i = 0; i < cycles; ++i) {
+    if (i % 100 == 0) rig.target(target, 1, seq++);
+    rig.cycle();
+    for (std::size_t j = 0; j < rig.n; ++j) {
+      max_v_ratio = std::max(max_v_ratio, std::abs(rig.qd[j]) / rig.config.joints[j].limits.velocity_rad_s);
+      ASSERT_LE(std::abs(rig.state().tau_command_Nm[j]), rig.config.joints[j].limits.torque_Nm);
+    }
+  }
+  EXPECT_EQ(rig.mode(), Mode::Running);
+  for (std::size_t j = 0; j < rig.n; ++j) EXPECT_NEAR(rig.q[j], target[j], 0.01) << j;
+  EXPECT_LT(max_v_ratio, 1.5) << "measured velocity stays near the limiter's limit";
+  EXPECT_EQ(rig.state().action_seq_applied, seq - 1);
+}
+
+TEST_F(RunningController, FrozenJointsKeepTheirTargets) {
+  std::vector<double> target = rig.home();
+  for (std::size_t j = 0; j < rig.n; ++j) target[j] += 0.1;
+  std::vector<uint8_t> follow(rig.n, 1);
+  for (std::size_t j = 0; j < 7; ++j) follow[j] = 0;  // arm scripted: not from this action
+  for (int i = 0; i < 3000; ++i) {
+    if (i % 100 == 0) rig.target(target, 1, seq++, &follow);
+    rig.cycle();
+  }
+  const auto home = rig.home();
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_NEAR(rig.q[j], home[j], 0.01) << j;
+  for (std::size_t j = 7; j < rig.n; ++j) EXPECT_NEAR(rig.q[j], target[j], 0.01) << j;
+}
+
+TEST_F(RunningController, ClampsTargetsToTheSoftRangeAndSaysSo) {
+  std::vector<double> target = rig.home();
+  const auto& lim = rig.config.joints[9].limits;
+  target[9] = lim.position_max_rad + 1.0;
+  follow(target, 2.0);
+  EXPECT_NEAR(rig.q[9], lim.position_max_rad - lim.soft_margin_rad, 0.01);
+  EXPECT_TRUE(has_event(rig.events(), FaultCode::PositionSoftLimit));
+  EXPECT_EQ(rig.mode(), Mode::Running);
+}
+
+TEST_F(RunningController, IgnoresATargetSetContainingNaN) {
+  std::vector<double> target = rig.home();
+  target[12] = std::numeric_limits<double>::quiet_NaN();
+  target[13] += 0.3;
+  follow(target, 1.0);
+  const auto home = rig.home();
+  EXPECT_NEAR(rig.q[13], home[13], 0.01) << "no part of an untrusted set is used";
+}
+
+TEST_F(RunningController, HoldsAt200msWithoutActionsAndStopsWithinLimits) {
+  std::vector<double> target = rig.home();
+  target[10] += 1.0;
+  rig.target(target, 1, seq++);
+  const int64_t last_action_ns = rig.now_ns;
+  rig.run_for(0.05);  // moving
+  ASSERT_GT(std::abs(rig.state().q_setpoint_rad[10] - rig.home()[10]), 1e-3);
+  const double t = rig.run_until([&] { return rig.mode() == Mode::Hold; }, 1.0);
+  ASSERT_GT(t, 0.0);
+  const double hold_after_s = static_cast<double>(rig.now_ns - last_action_ns) * 1e-9;
+  EXPECT_NEAR(hold_after_s, 0.200, 0.0015) << "HOLD on the first cycle at 200 ms";
+  EXPECT_TRUE(has_event(rig.events(), FaultCode::ActionTimeout));
+  // Decelerates to a stop: setpoint velocity reaches zero and never exceeds its limit.
+  const double v_max = rig.config.joints[10].limits.velocity_rad_s;
+  double previous = rig.state().q_setpoint_rad[10];
+  double speed = 0;
+  for (int i = 0; i < 1500; ++i) {
+    rig.cycle();
+    speed = std::abs(rig.state().q_setpoint_rad[10] - previous) / rig.config.period_s;
+    previous = rig.state().q_setpoint_rad[10];
+    ASSERT_LE(speed, v_max * (1 + 1e-9));
+  }
+  EXPECT_LT(speed, 1e-6) << "stopped";
+  EXPECT_EQ(rig.mode(), Mode::Hold);
+}
+
+TEST_F(RunningController, SafeIdlesAt2sAndEndsTheSession) {
+  rig.target(rig.home(), 1, seq++);
+  const int64_t last_action_ns = rig.now_ns;
+  ASSERT_GT(rig.run_until([&] { return rig.mode() == Mode::SafeIdle; }, 3.0), 0.0);
+  EXPECT_NEAR(static_cast<double>(rig.now_ns - last_action_ns) * 1e-9, 2.0, 0.0015);
+  EXPECT_EQ(rig.state().session_id, 0);
+  rig.command(Verb::StartSession, 1);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::SafeIdle) << "an old session id cannot come back";
+  rig.command(Verb::StartSession, 2);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Running);
+}
+
+TEST_F(RunningController, ResumeAfterHoldFollowsAgain) {
+  rig.run_until([&] { return rig.mode() == Mode::Hold; }, 1.0);
+  ASSERT_EQ(rig.mode(), Mode::Hold);
+  rig.command(Verb::Resume, 1);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Running);
+}
+
+TEST_F(RunningController, FaultsOnTheFifthCycleWithoutMotorReplies) {
+  rig.replying = false;  // every motor goes silent
+  int cycles = 0;
+  while (rig.mode() != Mode::Fault && cycles < 50) {
+    rig.cycle();
+    ++cycles;
+  }
+  // The first cycle still reads the replies sent before the silence; the 5th cycle without a
+  // reply (the 6th step) faults.
+  EXPECT_EQ(cycles, 6);
+  EXPECT_TRUE(has_event(rig.events(), FaultCode::ReplyTimeout));
+}
+
+TEST_F(RunningController, FaultsWhenAMotorReportsADriverFault) {
+  rig.firmware->inject_fault_bits(15, hw::protocol::fault::kDriverFault);
+  rig.cycle();
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Fault);
+  const auto events = rig.events();
+  ASSERT_TRUE(has_event(events, FaultCode::MotorFault));
+  EXPECT_EQ(std::find_if(events.begin(), events.end(), [](const auto& e) {
+              return e.code == FaultCode::MotorFault;
+            })->joint, 15);
+}
+
+TEST_F(RunningController, FaultsInTheCycleAJointPassesItsHardLimit) {
+  const auto& lim = rig.config.joints[2].limits;
+  rig.q[2] = lim.position_max_rad + 0.01;  // e.g. pushed by a collision
+  rig.cycle();  // the plant reports it
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Fault);
+  EXPECT_TRUE(has_event(rig.events(), FaultCode::PositionHardLimit));
+}
+
+TEST_F(RunningController, FaultsOnAnEncoderSpike) {
+  rig.firmware->set_encoder_offset(20, 0.3);
+  rig.cycle();
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Fault);
+  EXPECT_TRUE(has_event(rig.events(), FaultCode::EncoderSpike));
+}
+
+TEST_F(RunningController, FaultsAfterTwentyConsecutiveOverruns) {
+  for (int i = 0; i < 19; ++i) rig.cycle(100'000);
+  EXPECT_EQ(rig.mode(), Mode::Running);
+  rig.cycle(100'000);
+  EXPECT_EQ(rig.mode(), Mode::Fault);
+  EXPECT_TRUE(has_event(rig.events(), FaultCode::DeadlineMiss));
+}
+
+TEST_F(RunningController, EstopFaultsAtOnceAndFaultOnlyDamps) {
+  std::vector<double> target = rig.home();
+  target[0] += 0.5;
+  rig.target(target, 1, seq++);
+  rig.run_for(0.3);
+  rig.command(Verb::Estop, 0);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Fault);
+  // The torque moves to pure damping -kd qd at no more than the torque-rate limit, then stays.
+  const double step_Nm = rig.config.joints[0].limits.torque_rate_Nm_s * rig.config.period_s;
+  double previous = rig.state().tau_command_Nm[0];
+  for (int i = 0; i < 300; ++i) {
+    rig.cycle();
+    const double tau = rig.state().tau_command_Nm[0];
+    ASSERT_LE(std::abs(tau - previous), step_Nm + 1e-9);
+    previous = tau;
+  }
+  const double damping = -rig.config.joints[0].kd_Nm_s_per_rad * rig.state().qd_rad_s[0];
+  EXPECT_NEAR(previous, damping, step_Nm) << "damping only";
+}
+
+TEST_F(RunningController, ResetFaultReseedsFromTheMeasuredStateSoNothingJumps) {
+  rig.command(Verb::Estop, 0);
+  rig.cycle();
+  rig.q[4] += 0.2;  // the arm was moved by hand while faulted
+  rig.run_for(0.5);
+  ASSERT_EQ(rig.mode(), Mode::Fault);
+  rig.command(Verb::ResetFault, 0);
+  ASSERT_GT(rig.run_until([&] { return rig.mode() == Mode::Idle && rig.firmware->enabled(4); }, 1.0), 0.0);
+  rig.run_for(0.05);
+  const auto s = rig.state();
+  for (std::size_t j = 0; j < rig.n; ++j) {
+    ASSERT_NEAR(s.q_setpoint_rad[j], s.q_rad[j], 0.005) << "setpoint re-seeded at the measured q";
+  }
+  EXPECT_LT(std::abs(s.tau_command_Nm[4]), 0.2 * rig.config.joints[4].limits.torque_Nm);
+  EXPECT_EQ(rig.state().fault_bits, 0U);
+}
+
+TEST_F(RunningController, ResetFaultIsRefusedWhileOutsideLimits) {
+  const auto& lim = rig.config.joints[2].limits;
+  rig.q[2] = lim.position_max_rad + 0.05;
+  rig.run_for(0.01);
+  ASSERT_EQ(rig.mode(), Mode::Fault);
+  rig.command(Verb::ResetFault, 0);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Fault);
+  EXPECT_EQ(rig.state().last_command_result, static_cast<int64_t>(safety::CommandResult::RefusedOutsideLimits));
+}
+
+}  // namespace
+}  // namespace mtrf::rt
