@@ -1,0 +1,12 @@
+# Tests of sim_bridge/ and of the MuJoCo models it runs (DESIGN.md §8, issue 5).
+
+# --- models (issue 5, "Models"): models/, docs/models.md -----------------------------------------
+# Every MJCF under models/ loads warning-free in MuJoCo 2.2.2, agrees with config/robots/*.yaml and
+# survives 10 s of passive physics per scene.
+
+mtrf_add_gtest(sim_models_tests
+  SOURCES models_test.cpp
+  LIBS mujoco::mujoco mtrf::robot_description
+  LABELS unit
+  TIMEOUT 300)
+# --- end models ----------------------------------------------------------------------------------
