@@ -1,0 +1,129 @@
+// The controller's kinematic model of models/dhand_sawyer/robot.xml: damped-least-squares IK
+// reaches random reachable poses, stays bounded and inside the soft limits where no exact answer
+// exists, and the gravity feed-forward equals MuJoCo's own bias force at rest.
+
+#include "mtrf/rt_controller/kinematic_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "mtrf/robot_description/loader.hpp"
+
+namespace mtrf::rt {
+namespace {
+
+class KinematicModelTest : public ::testing::Test {
+ protected:
+  KinematicModelTest()
+      : d(robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/dhand_sawyer.yaml")),
+        model(d.resolve_path(d.models.kinematics_mjcf), d),
+        kin(model, d) {
+    for (const auto& j : d.joints) home.push_back(j.home_rad);
+  }
+  static double angle_between(const Pose& a, const Pose& b) {
+    double dot = 0;
+    for (int i = 0; i < 4; ++i) dot += a.quat_wxyz[static_cast<std::size_t>(i)] * b.quat_wxyz[static_cast<std::size_t>(i)];
+    return 2 * std::acos(std::min(1.0, std::abs(dot)));
+  }
+  static double distance(const Pose& a, const Pose& b) {
+    return std::hypot(a.pos_m[0] - b.pos_m[0], a.pos_m[1] - b.pos_m[1], a.pos_m[2] - b.pos_m[2]);
+  }
+  robot::Description d;
+  MjcfModel model;
+  Kinematics kin;
+  std::vector<double> home;
+};
+
+TEST_F(KinematicModelTest, MapsEveryDescriptionJoint) {
+  EXPECT_EQ(model.n_joints(), d.joints.size());
+  const Pose p = kin.ee_pose(home.data());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(p.pos_m[static_cast<std::size_t>(i)], d.workspace.min_m[static_cast<std::size_t>(i)]);
+    EXPECT_LE(p.pos_m[static_cast<std::size_t>(i)], d.workspace.max_m[static_cast<std::size_t>(i)]);
+  }
+}
+
+TEST_F(KinematicModelTest, IkReachesRandomReachablePosesWithin1mmAnd0_01rad) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.4, 0.4);
+  int worst_iterations = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<double> q_goal = home;
+    for (int j : d.arm_joints()) q_goal[static_cast<std::size_t>(j)] += u(rng);
+    const Pose target = kin.ee_pose(q_goal.data());
+    std::vector<double> q = home;
+    const IkResult r = kin.solve(target, q.data());
+    const Pose reached = kin.ee_pose(q.data());
+    ASSERT_LT(distance(reached, target), 1e-3) << "trial " << trial;
+    ASSERT_LT(angle_between(reached, target), 0.01) << "trial " << trial;
+    EXPECT_TRUE(r.converged);
+    worst_iterations = std::max(worst_iterations, r.iterations);
+  }
+  RecordProperty("worst_iterations", worst_iterations);
+}
+
+TEST_F(KinematicModelTest, IkPolicyStepsOf1cmConvergeInAFewIterations) {
+  std::vector<double> q = home;
+  Pose target = kin.ee_pose(q.data());
+  for (int step = 0; step < 20; ++step) {
+    target.pos_m[0] += 0.01;  // the released method's ~1 cm per policy step
+    const IkResult r = kin.solve(target, q.data());
+    ASSERT_TRUE(r.converged) << step;
+    EXPECT_LE(r.iterations, 10) << step;
+  }
+}
+
+TEST_F(KinematicModelTest, IkStaysBoundedAndInsideSoftLimitsForUnreachableTargets) {
+  std::vector<double> q = home;
+  Pose far = kin.ee_pose(q.data());
+  far.pos_m = {3.0, 0.0, 0.5};  // beyond the arm's reach: the arm straightens (singular)
+  const IkResult r = kin.solve(far, q.data());
+  EXPECT_FALSE(r.converged);
+  for (int j : d.arm_joints()) {
+    const auto& l = d.joints[static_cast<std::size_t>(j)].limits;
+    ASSERT_TRUE(std::isfinite(q[static_cast<std::size_t>(j)]));
+    EXPECT_GE(q[static_cast<std::size_t>(j)], l.position_min_rad + l.soft_margin_rad - 1e-12);
+    EXPECT_LE(q[static_cast<std::size_t>(j)], l.position_max_rad - l.soft_margin_rad + 1e-12);
+  }
+  // Solving again from the stretched pose back to home works: no state is corrupted.
+  const Pose back = kin.ee_pose(home.data());
+  const IkResult again = kin.solve(back, q.data());
+  EXPECT_LT(again.position_error_m, 1e-3);
+}
+
+TEST_F(KinematicModelTest, GravityEqualsMujocosBiasForceAtRest) {
+  MujocoGravity gravity(model);
+  mjData* data = mj_makeData(model.model());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::vector<double> tau(d.joints.size());
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> q = home;
+    for (double& x : q) x += u(rng);
+    gravity.gravity_rt(q.data(), tau.data());
+    for (std::size_t j = 0; j < q.size(); ++j) data->qpos[model.qpos_adr(j)] = q[j];
+    mj_forward(model.model(), data);  // qvel = 0: qfrc_bias is gravity
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      ASSERT_NEAR(tau[j], data->qfrc_bias[model.dof_adr(j)], 1e-9) << d.joints[j].name;
+    }
+  }
+  gravity.gravity_rt(home.data(), tau.data());
+  EXPECT_GT(std::abs(tau[1]), 5.0) << "the shoulder carries the arm";
+  mj_deleteData(data);
+}
+
+TEST_F(KinematicModelTest, RefusesAModelWithoutTheDescriptionsJoints) {
+  robot::Description other = d;
+  other.joints[3].name = "no_such_joint";
+  try {
+    MjcfModel m(d.resolve_path(d.models.kinematics_mjcf), other);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no hinge joint 'no_such_joint'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mtrf::rt
