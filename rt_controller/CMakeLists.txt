@@ -1,6 +1,7 @@
 # rt_controller: the hard real-time joint controller (DESIGN.md §4, §6). The header-only
 # jerk-limited trajectory limiter lives in include/mtrf/rt_controller/limiter.hpp.
 add_library(mtrf_rt_controller
+  src/comms.cpp
   src/config_check.cpp
   src/controller.cpp
   src/controller_config.cpp
@@ -8,7 +9,8 @@ add_library(mtrf_rt_controller
   src/kinematic_model.cpp
   src/cycle_stats.cpp
   src/inbound.cpp
-  src/rt_setup.cpp)
+  src/rt_setup.cpp
+  src/run_loop.cpp)
 add_library(mtrf::rt_controller ALIAS mtrf_rt_controller)
 target_include_directories(mtrf_rt_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mtrf_rt_controller

@@ -309,7 +309,7 @@ void Controller::flush_events_rt() {
   events_.clear_rt();
 }
 
-void Controller::step_rt(int64_t now_ns, int64_t lateness_ns, const CycleSample& sample) noexcept {
+void Controller::step_rt(int64_t now_ns, int64_t lateness_ns) noexcept {
   events_.clear_rt();
   read_and_check_rt(now_ns, lateness_ns);
   apply_commands_rt(now_ns);
@@ -343,9 +343,6 @@ void Controller::step_rt(int64_t now_ns, int64_t lateness_ns, const CycleSample&
   }
   channels_->state.write(state_);
   flush_events_rt();
-  CycleSample s = sample;
-  s.cycle = cycle_;
-  channels_->samples.push(s);
 }
 
 }  // namespace mtrf::rt

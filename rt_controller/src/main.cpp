@@ -1,32 +1,130 @@
 // rt_controller: the hard real-time joint controller process (DESIGN.md §4, §6).
+//
+//   rt_controller --robot config/robots/dhand_sawyer.yaml --check-config
+//   rt_controller --robot FILE --bus socketcan --auth-key /etc/mtrf/key --require-rt   (robot)
+//   rt_controller --robot FILE --bus shm --lockstep --no-auth                         (sim)
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <memory>
 #include <string>
 
+#include "mtrf/hw/open_bus.hpp"
+#include "mtrf/hw/shm_bus.hpp"
+#include "mtrf/robot_bindings/bindings.hpp"
+#include "mtrf/robot_description/loader.hpp"
+#include "mtrf/rt_controller/comms.hpp"
 #include "mtrf/rt_controller/config_check.hpp"
+#include "mtrf/rt_controller/controller_config.hpp"
+#include "mtrf/rt_controller/kinematic_model.hpp"
+#include "mtrf/rt_controller/run_loop.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int /*signal*/) { g_stop.store(true); }
+
+int run(int argc, char** argv) {
   CLI::App app{"rt_controller: hard real-time joint controller (1 kHz PD, limiter, safety)"};
-  std::string robot_path;
-  bool check_only = false;
+  std::string robot_path, bus_kind = "shm", lcm_url, key_path;
+  bool check_only = false, lockstep = false, no_auth = false, require_rt = false;
+  int rt_priority = 80, rt_cpu = -1;
+  int64_t max_cycles = -1;
   app.add_option("--robot", robot_path, "robot description YAML (config/robots/*.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_flag("--check-config", check_only,
                "validate the robot description, print the bus-load budget and exit (0: ok)");
+  app.add_option("--bus", bus_kind, "motor bus backend: shm (sim_bridge) or socketcan (robot)")
+      ->check(CLI::IsMember({"shm", "socketcan"}));
+  app.add_flag("--lockstep", lockstep, "sim only: the virtual bus is the clock (deterministic)");
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
+  app.add_option("--auth-key", key_path, "HMAC key file (mode 0600) for ACTION and COMMAND");
+  app.add_flag("--no-auth", no_auth, "accept unauthenticated ACTION/COMMAND (sim and tests only)");
+  app.add_flag("--require-rt", require_rt, "exit if SCHED_FIFO/mlockall/affinity cannot be set");
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority of the RT thread")->check(CLI::Range(1, 99));
+  app.add_option("--rt-cpu", rt_cpu, "CPU to pin the RT thread to (-1: any)");
+  app.add_option("--max-cycles", max_cycles, "stop after this many control cycles (tests)");
   CLI11_PARSE(app, argc, argv);
 
   const mtrf::rt::ConfigCheck check = mtrf::rt::check_config(robot_path);
-  std::fputs(check.report.c_str(), stdout);
+  std::fputs(check.report.c_str(), check_only ? stdout : stderr);
   if (!check.ok) {
     std::fprintf(stderr, "rt_controller: configuration refused: %s\n", robot_path.c_str());
     return 1;
   }
   if (check_only) return 0;
-  std::fprintf(stderr,
-               "rt_controller: the control loop is not built yet (issue 4); only --check-config "
-               "is available\n");
-  return 2;
+  if (no_auth == !key_path.empty()) {
+    std::fprintf(stderr, "rt_controller: choose --auth-key FILE or, for sim and tests, --no-auth\n");
+    return 2;
+  }
+  if (lockstep && bus_kind != "shm") {
+    std::fprintf(stderr, "rt_controller: --lockstep needs --bus shm (the sim's virtual bus)\n");
+    return 2;
+  }
+
+  const mtrf::robot::Description d = mtrf::robot::load_description(robot_path);
+  const mtrf::hw::Layout layout = mtrf::robot::to_hw_layout(d);
+  std::vector<std::unique_ptr<mtrf::hw::Bus>> buses;
+  std::vector<mtrf::hw::Bus*> bus_ptrs;
+  const auto backend = bus_kind == "shm" ? mtrf::hw::Backend::kShm : mtrf::hw::Backend::kSocketCan;
+  for (const auto& b : layout.buses) {
+    buses.push_back(mtrf::hw::open_bus(b.spec, backend, d.id, mtrf::hw::ShmRole::kController));
+    bus_ptrs.push_back(buses.back().get());
+  }
+  if (lockstep) {
+    for (auto& b : buses) {
+      auto* shm = dynamic_cast<mtrf::hw::ShmBus*>(b.get());
+      if (shm != nullptr && !shm->wait_for_peer(std::chrono::seconds(30))) {
+        std::fprintf(stderr, "rt_controller: no sim_bridge on %s within 30 s\n", shm->name());
+        return 4;
+      }
+    }
+  }
+
+  mtrf::rt::MjcfModel model(d.resolve_path(d.models.kinematics_mjcf), d);
+  mtrf::rt::Kinematics kinematics(model, d);
+  mtrf::rt::MujocoGravity gravity(model);
+  mtrf::rt::JointBus joint_bus(layout, bus_ptrs);
+  auto channels = std::make_unique<mtrf::rt::ControllerChannels>();
+  mtrf::rt::Controller controller(mtrf::rt::make_controller_config(d), joint_bus, gravity, *channels);
+  mtrf::rt::CommsConfig comms_config;
+  comms_config.lcm_url = lcm_url;
+  comms_config.key = no_auth ? mtrf::msg::AuthKey::disabled() : mtrf::msg::AuthKey::load(key_path);
+  mtrf::rt::Comms comms(d, *channels, kinematics, comms_config);
+  if (no_auth) std::fprintf(stderr, "rt_controller: authentication is OFF (--no-auth)\n");
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  mtrf::rt::LoopOptions options;
+  options.rt.enabled = !lockstep;
+  options.rt.priority = rt_priority;
+  options.rt.cpu = rt_cpu;
+  options.require_rt = require_rt;
+  options.max_cycles = max_cycles;
+  std::fprintf(stderr, "rt_controller: robot %s, %zu joints, %s bus, %s\n", d.id.c_str(),
+               d.joints.size(), bus_kind.c_str(), lockstep ? "lockstep" : "realtime");
+  const mtrf::rt::LoopResult r =
+      lockstep ? mtrf::rt::run_lockstep(d, controller, comms, *channels, joint_bus, options, g_stop)
+               : mtrf::rt::run_realtime(d, controller, comms, *channels, options, g_stop);
+  // Soft stop (protocol §8): every motor to DISABLED (zero torque) before the process exits.
+  joint_bus.broadcast_rt(mtrf::hw::protocol::Verb::kDisable);
+  for (std::size_t b = 0; b < joint_bus.bus_count(); ++b) joint_bus.bus(b).flush_rt();
+  std::fprintf(stderr, "rt_controller: %s; stopped after %lld cycles in mode %s\n", r.message.c_str(),
+               static_cast<long long>(r.cycles), mtrf::safety::to_string(controller.mode()));
+  return r.exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rt_controller: %s\n", e.what());
+    return 1;
+  }
 }

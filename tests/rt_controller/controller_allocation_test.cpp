@@ -39,7 +39,6 @@ TEST(ControllerAllocation, TenThousandCyclesAllocateNothing) {
   }
   safety::Event e;
   rt::StateSnapshot snapshot;
-  rt::CycleSample sample;
   testing::start_counting_allocations();
   for (int i = 0; i < 10'000; ++i) {
     TargetSet& t = sets[static_cast<std::size_t>(i) % sets.size()];
@@ -49,8 +48,6 @@ TEST(ControllerAllocation, TenThousandCyclesAllocateNothing) {
     rig.cycle();
     // The comms side drains its rings as it would (also allocation-free).
     while (rig.channels.events.pop(e)) {
-    }
-    while (rig.channels.samples.pop(sample)) {
     }
     rig.channels.state.read(snapshot);
   }

@@ -61,9 +61,7 @@ class LoopbackRig {
 
   // One control period: the controller's cycle, then the plant's response to its commands.
   void cycle(int64_t lateness_ns = 0) {
-    CycleSample s;
-    s.period_us = 1000.0F;
-    controller->step_rt(now_ns, lateness_ns, s);
+    controller->step_rt(now_ns, lateness_ns);
     const double t = static_cast<double>(now_ns) * 1e-9;
     firmware->receive_rt(t);
     constexpr int kSubsteps = 4;

@@ -99,7 +99,7 @@ struct ControllerChannels {
   Ring<CommandRequest, 16> commands;    // comms -> RT
   Mailbox<StateSnapshot> state;         // RT -> comms
   Ring<safety::Event, 256> events;      // RT -> comms
-  Ring<CycleSample, 4096> samples;      // RT -> comms
+  Ring<CycleSample, 4096> samples;      // RT loop -> comms
 };
 
 class Controller {
@@ -108,9 +108,9 @@ class Controller {
   Controller(ControllerConfig config, JointBus& bus, GravityModel& gravity, ControllerChannels& channels);
 
   // One control cycle. now_ns: monotonic time of this cycle (virtual in lockstep);
-  // lateness_ns: how late the previous cycle finished relative to its deadline (0 in lockstep);
-  // sample: this cycle's timing, pushed to the comms thread.
-  void step_rt(int64_t now_ns, int64_t lateness_ns, const CycleSample& sample) noexcept;
+  // lateness_ns: how late the previous cycle finished relative to its deadline (0 in lockstep).
+  // The loop that calls it pushes the cycle's timing to channels.samples.
+  void step_rt(int64_t now_ns, int64_t lateness_ns) noexcept;
 
   safety::Mode mode() const { return modes_.mode(); }
   const StateSnapshot& last_state() const { return state_; }

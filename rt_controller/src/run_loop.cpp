@@ -1,0 +1,150 @@
+#include "mtrf/rt_controller/run_loop.hpp"
+
+#include <time.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+namespace mtrf::rt {
+namespace {
+
+int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+timespec to_timespec(int64_t ns) {
+  timespec ts{};
+  ts.tv_sec = ns / 1'000'000'000;
+  ts.tv_nsec = ns % 1'000'000'000;
+  return ts;
+}
+
+float us(int64_t ns) { return static_cast<float>(static_cast<double>(ns) / 1000.0); }
+
+}  // namespace
+
+LoopResult run_realtime(const robot::Description& d, Controller& controller, Comms& comms,
+                        ControllerChannels& channels, const LoopOptions& options,
+                        const std::atomic<bool>& stop) {
+  LoopResult result;
+  const int64_t period_ns = 1'000'000'000LL / d.rates.control_hz;
+  std::atomic<bool> rt_done{false};
+  std::atomic<int64_t> cycles{0};
+  std::atomic<int> rt_status{0};  // 0 starting, 1 running, -1 refused
+  std::string rt_message;
+
+  std::thread rt([&] {
+    const RtReport report = apply_rt_setup(options.rt);
+    rt_message = report.summary();
+    if (!report.all_ok() && options.require_rt) {
+      rt_status = -1;
+      rt_done = true;
+      return;
+    }
+    rt_status = 1;
+    int64_t deadline = monotonic_ns() + period_ns;
+    int64_t previous_wake = deadline - period_ns;
+    int64_t lateness = 0;
+    while (!stop.load(std::memory_order_relaxed) &&
+           (options.max_cycles < 0 || cycles.load(std::memory_order_relaxed) < options.max_cycles)) {
+      const timespec ts = to_timespec(deadline);
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+      }
+      const int64_t wake = monotonic_ns();
+      controller.step_rt(wake, lateness);
+      const int64_t end = monotonic_ns();
+      CycleSample s;
+      s.cycle = cycles.fetch_add(1, std::memory_order_relaxed) + 1;
+      s.period_us = us(wake - previous_wake);
+      s.wakeup_latency_us = us(wake - deadline);
+      s.compute_us = us(end - wake);
+      lateness = end - (deadline + period_ns);  // > 0: finished after the next deadline
+      s.overrun = lateness > 0;
+      channels.samples.push(s);
+      previous_wake = wake;
+      deadline += period_ns;
+      if (controller.last_state().shutdown_requested) break;
+    }
+    rt_done = true;
+  });
+
+  // Comms side on this thread, paced by the wall clock.
+  const int64_t status_ns = 1'000'000'000LL / d.rates.status_hz;
+  const int64_t policy_ns = 1'000'000'000LL / d.rates.policy_hz;
+  int64_t next_status = monotonic_ns() + status_ns;
+  int64_t next_policy = monotonic_ns() + policy_ns;
+  while (!rt_done.load()) {
+    comms.wait_inbound(1, monotonic_ns());
+    comms.collect();
+    const int64_t now = monotonic_ns();
+    if (now >= next_status) {
+      comms.publish_status(now);
+      next_status += status_ns;
+    }
+    if (now >= next_policy) {
+      comms.publish_observation(now);
+      next_policy += policy_ns;
+    }
+  }
+  rt.join();
+  comms.collect();
+  comms.publish_status(monotonic_ns());
+  result.cycles = cycles.load();
+  result.message = rt_message;
+  if (rt_status.load() == -1) {
+    result.exit_code = 3;
+    result.message = "real-time set-up refused (--require-rt): " + rt_message;
+  }
+  return result;
+}
+
+LoopResult run_lockstep(const robot::Description& d, Controller& controller, Comms& comms,
+                        ControllerChannels& channels, JointBus& bus, const LoopOptions& options,
+                        const std::atomic<bool>& stop) {
+  LoopResult result;
+  const int64_t period_ns = 1'000'000'000LL / d.rates.control_hz;
+  const int status_every = d.rates.control_hz / d.rates.status_hz;
+  const int policy_every = d.rates.control_hz / d.rates.policy_hz;
+  int64_t now = 0;  // virtual time
+  int64_t lost_peer_waits = 0;
+  while (!stop.load(std::memory_order_relaxed) &&
+         (options.max_cycles < 0 || result.cycles < options.max_cycles)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    controller.step_rt(now, 0);
+    ++result.cycles;
+    // The sim answers this cycle's commands; its replies are the next cycle's input.
+    for (std::size_t b = 0; b < bus.bus_count(); ++b) {
+      const hw::WaitResult w = bus.bus(b).wait_rt(std::chrono::milliseconds(options.reply_timeout_ms));
+      if (w == hw::WaitResult::kPeerLost) ++lost_peer_waits;
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    CycleSample s;
+    s.cycle = result.cycles;
+    s.period_us = us(period_ns);
+    s.compute_us = us(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+    channels.samples.push(s);
+
+    comms.drain_inbound(now);
+    comms.collect();
+    if (result.cycles % status_every == 0) comms.publish_status(now);
+    if (result.cycles % policy_every == 0) {
+      const safety::Mode mode = controller.mode();
+      if (mode == safety::Mode::Running || mode == safety::Mode::Hold) {
+        comms.exchange_observation(now, options.action_timeout_ms);
+      } else {
+        comms.publish_observation(now);
+      }
+      comms.drain_inbound(now);
+    }
+    if (controller.last_state().shutdown_requested) break;
+    now += period_ns;
+  }
+  result.message = "lockstep: " + std::to_string(result.cycles) + " cycles, " +
+                   std::to_string(lost_peer_waits) + " waits with the sim gone";
+  return result;
+}
+
+}  // namespace mtrf::rt

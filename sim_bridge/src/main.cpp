@@ -1,0 +1,147 @@
+// sim_bridge: MuJoCo plays the robot for the unchanged rt_controller (DESIGN.md §8).
+//
+//   sim_bridge --robot config/robots/dhand_sawyer.yaml --scene models/scenes/valve.xml --lockstep
+//
+// Per control period: take the controller's command frames from the shared-memory buses, let the
+// virtual motor firmware turn them into joint torques, step MuJoCo, answer with reply frames.
+// Publishes the object's pose on <robot>/MOCAP at the mocap rate (optional Gaussian noise).
+// Lockstep: waits for each cycle's commands (deterministic; the controller sets the pace).
+// Realtime: paced by the wall clock; missing commands are simply missing.
+
+#include <CLI/CLI.hpp>
+#include <lcm/lcm-cpp.hpp>
+#include <time.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "mtrf/hw/open_bus.hpp"
+#include "mtrf/msg/channels.hpp"
+#include "mtrf/msg/messages.hpp"
+#include "mtrf/robot_bindings/bindings.hpp"
+#include "mtrf/robot_description/loader.hpp"
+#include "mtrf/sim_bridge/simulation.hpp"
+#include "mtrf/sim_bridge/virtual_firmware.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int /*signal*/) { g_stop.store(true); }
+
+int64_t wall_utime() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+mtrf::sim::FirmwareConfig firmware_config(const mtrf::robot::Description& d) {
+  mtrf::sim::FirmwareConfig c;
+  c.command_timeout_s = d.watchdogs.motor_timeout_ms / 1000.0;
+  for (const auto& j : d.joints) {
+    mtrf::sim::MotorModel m;
+    m.torque_limit_Nm = j.limits.torque_Nm;
+    m.temperature_limit_C = j.limits.temperature_max_C;
+    // Heating scaled so holding the full torque settles 40 °C above ambient.
+    m.heating_C_per_Nm2 = 40.0 / (j.limits.torque_Nm * j.limits.torque_Nm);
+    c.motors.push_back(m);
+  }
+  return c;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"sim_bridge: MuJoCo 2.2 sim-in-the-loop for rt_controller"};
+  std::string robot_path, scene_path, lcm_url;
+  bool lockstep = false;
+  uint32_t seed = 1;
+  double mocap_noise_m = 0.0;
+  int64_t max_cycles = -1;
+  int command_timeout_ms = 1000;
+  app.add_option("--robot", robot_path, "robot description YAML")->required()->check(CLI::ExistingFile);
+  app.add_option("--scene", scene_path, "MJCF scene (models/scenes/*.xml)")->required()->check(CLI::ExistingFile);
+  app.add_flag("--lockstep", lockstep, "wait for each cycle's commands (deterministic)");
+  app.add_option("--seed", seed, "seed of the mocap noise");
+  app.add_option("--mocap-noise-m", mocap_noise_m, "std of Gaussian noise on the mocap position [m]");
+  app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
+  app.add_option("--max-cycles", max_cycles, "stop after this many control periods");
+  app.add_option("--command-timeout-ms", command_timeout_ms,
+                 "lockstep: how long to wait for the controller's commands each cycle");
+  CLI11_PARSE(app, argc, argv);
+
+  const mtrf::robot::Description d = mtrf::robot::load_description(robot_path);
+  const mtrf::hw::Layout layout = mtrf::robot::to_hw_layout(d);
+  std::vector<std::unique_ptr<mtrf::hw::Bus>> buses;
+  std::vector<mtrf::hw::Bus*> bus_ptrs;
+  for (const auto& b : layout.buses) {
+    buses.push_back(mtrf::hw::open_bus(b.spec, mtrf::hw::Backend::kShm, d.id, mtrf::hw::ShmRole::kSim));
+    bus_ptrs.push_back(buses.back().get());
+  }
+  mtrf::sim::Simulation sim(scene_path, d);
+  mtrf::sim::VirtualFirmware firmware(layout, bus_ptrs, firmware_config(d));
+  lcm::LCM lcm(lcm_url);
+  if (!lcm.good()) throw std::runtime_error("cannot open LCM on '" + lcm_url + "'");
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const double period_s = 1.0 / d.rates.control_hz;
+  const int mocap_every = d.rates.control_hz / d.rates.mocap_hz;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, mocap_noise_m);
+  mtrf::mocap_t mocap = mtrf::msg::make_mocap(0);
+  const std::string mocap_channel = mtrf::msg::channel(d.id, mtrf::msg::kChannelMocap);
+  mtrf::sim::BodyPose object;
+  const bool has_object = sim.body_pose("object", object);
+  std::fprintf(stderr, "sim_bridge: %s on %s, %zu joints, %s\n", d.id.c_str(), scene_path.c_str(),
+               d.joints.size(), lockstep ? "lockstep" : "realtime");
+
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  int64_t cycle = 0, missed = 0;
+  while (!g_stop.load() && (max_cycles < 0 || cycle < max_cycles)) {
+    if (lockstep) {
+      for (auto* b : bus_ptrs) {
+        if (b->wait_rt(std::chrono::milliseconds(command_timeout_ms)) != mtrf::hw::WaitResult::kReady) ++missed;
+      }
+    } else {
+      next.tv_nsec += static_cast<long>(period_s * 1e9);
+      if (next.tv_nsec >= 1'000'000'000) {
+        next.tv_nsec -= 1'000'000'000;
+        ++next.tv_sec;
+      }
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    }
+    firmware.receive_rt(sim.time_s());
+    sim.step(firmware, period_s);
+    if (sim.has_nan()) throw std::runtime_error("physics diverged (NaN) at t = " + std::to_string(sim.time_s()) + " s");
+    firmware.reply_rt(sim.q(), sim.qd(), sim.tau(), false);
+    ++cycle;
+    if (has_object && cycle % mocap_every == 0) {
+      sim.body_pose("object", object);
+      mocap.utime = wall_utime();
+      mocap.seq = cycle / mocap_every;
+      for (int i = 0; i < 3; ++i) mocap.pos[i] = object.pos_m[static_cast<std::size_t>(i)] + (mocap_noise_m > 0 ? noise(rng) : 0.0);
+      for (int i = 0; i < 4; ++i) mocap.quat[i] = object.quat_wxyz[static_cast<std::size_t>(i)];
+      mocap.valid = 1;
+      lcm.publish(mocap_channel, &mocap);
+    }
+  }
+  std::fprintf(stderr, "sim_bridge: stopped after %lld periods (%.3f s simulated), %lld cycles without commands, %lld MuJoCo warnings\n",
+               static_cast<long long>(cycle), sim.time_s(), static_cast<long long>(missed),
+               static_cast<long long>(mtrf::sim::mujoco_warning_count()));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sim_bridge: %s\n", e.what());
+    return 1;
+  }
+}
