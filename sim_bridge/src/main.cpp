@@ -43,12 +43,7 @@ mtrf::sim::FirmwareConfig firmware_config(const mtrf::robot::Description& d) {
   mtrf::sim::FirmwareConfig c;
   c.command_timeout_s = d.watchdogs.motor_timeout_ms / 1000.0;
   for (const auto& j : d.joints) {
-    mtrf::sim::MotorModel m;
-    m.torque_limit_Nm = j.limits.torque_Nm;
-    m.temperature_limit_C = j.limits.temperature_max_C;
-    // Heating scaled so holding the full torque settles 40 °C above ambient.
-    m.heating_C_per_Nm2 = 40.0 / (j.limits.torque_Nm * j.limits.torque_Nm);
-    c.motors.push_back(m);
+    c.motors.push_back(mtrf::sim::MotorModel::for_joint(j.limits.torque_Nm, j.limits.temperature_max_C));
   }
   return c;
 }

@@ -3,6 +3,7 @@
 // simple plant (one rigid inertia with viscous damping per joint, no gravity, semi-implicit
 // Euler, 4 substeps per 1 ms cycle). Time is virtual: one cycle() = one control period.
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -45,10 +46,7 @@ class LoopbackRig {
     controller = std::make_unique<Controller>(config, *joint_bus, gravity, channels);
     sim::FirmwareConfig fw;
     for (const auto& j : description.joints) {
-      sim::MotorModel m;
-      m.torque_limit_Nm = j.limits.torque_Nm;
-      m.temperature_limit_C = j.limits.temperature_max_C;
-      fw.motors.push_back(m);
+      fw.motors.push_back(sim::MotorModel::for_joint(j.limits.torque_Nm, j.limits.temperature_max_C));
     }
     firmware = std::make_unique<sim::VirtualFirmware>(layout, sim_ends, fw);
     // Inertia matched to the joint's gains (closed-loop natural frequency 30 rad/s), light
@@ -61,15 +59,19 @@ class LoopbackRig {
 
   // One control period: the controller's cycle, then the plant's response to its commands.
   void cycle(int64_t lateness_ns = 0) {
+    const auto t0 = std::chrono::steady_clock::now();
     controller->step_rt(now_ns, lateness_ns);
+    last_step_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count();
     const double t = static_cast<double>(now_ns) * 1e-9;
     firmware->receive_rt(t);
     constexpr int kSubsteps = 4;
     const double h = config.period_s / kSubsteps;
     for (int k = 0; k < kSubsteps; ++k) {
       firmware->torques_rt(q.data(), qd.data(), t + k * h, tau.data());
+      if (plant_gravity != nullptr) plant_gravity->gravity_rt(q.data(), gravity_Nm.data());
       for (std::size_t j = 0; j < n; ++j) {
-        qd[j] += h * (tau[j] + external_Nm_per_joint(j) - damping[j] * qd[j]) / inertia[j];
+        const double g = plant_gravity != nullptr && description.joints[j].kind == robot::JointKind::arm ? gravity_Nm[j] : 0.0;
+        qd[j] += h * (tau[j] - g + external_Nm_per_joint(j) - damping[j] * qd[j]) / inertia[j];
         q[j] += h * qd[j];
       }
     }
@@ -139,6 +141,9 @@ class LoopbackRig {
   std::unique_ptr<sim::VirtualFirmware> firmware;
   std::vector<double> q, qd, tau, inertia, damping;
   std::vector<double> external_Nm;  // disturbance torques on the plant, per joint
+  GravityModel* plant_gravity = nullptr;  // gravity the plant feels (arm joints), none by default
+  std::vector<double> gravity_Nm = std::vector<double>(64, 0.0);
+  int64_t last_step_ns = 0;         // duration of the last controller step_rt()
   bool replying = true;             // false: the motors go silent
   int64_t now_ns = 1'000'000'000;
 };

@@ -25,6 +25,16 @@ struct MotorModel {
   // First-order thermal model: dT/dt = (heating_C_per_s_per_Nm2 * tau^2 - (T - ambient)) / time_constant.
   double heating_C_per_Nm2 = 2.0;      // steady-state rise per N·m² of held torque
   double thermal_time_constant_s = 60.0;
+
+  // A motor sized for its joint: holding the full torque settles 40 °C above ambient, so a joint
+  // that holds its limit for minutes reaches the limit, and normal loads stay well below it.
+  static MotorModel for_joint(double torque_limit_Nm, double temperature_limit_C) {
+    MotorModel m;
+    m.torque_limit_Nm = torque_limit_Nm;
+    m.temperature_limit_C = temperature_limit_C;
+    m.heating_C_per_Nm2 = 40.0 / (torque_limit_Nm * torque_limit_Nm);
+    return m;
+  }
 };
 
 struct FirmwareConfig {

@@ -1,0 +1,4 @@
+add_executable(mtrf_bench_controller_cycle controller_cycle_bench.cpp)
+target_include_directories(mtrf_bench_controller_cycle PRIVATE ${PROJECT_SOURCE_DIR}/tests/rt_controller)
+target_compile_definitions(mtrf_bench_controller_cycle PRIVATE MTRF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(mtrf_bench_controller_cycle PRIVATE mtrf::rt_controller mtrf::sim_bridge mtrf::options)
