@@ -1,6 +1,6 @@
 #include "mtrf/rt_controller/run_loop.hpp"
 
-#include <time.h>
+#include "mtrf/rt_controller/deadline_clock.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -9,18 +9,7 @@
 namespace mtrf::rt {
 namespace {
 
-int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-timespec to_timespec(int64_t ns) {
-  timespec ts{};
-  ts.tv_sec = ns / 1'000'000'000;
-  ts.tv_nsec = ns % 1'000'000'000;
-  return ts;
-}
+int64_t monotonic_ns() { return monotonic_now_ns(); }
 
 float us(int64_t ns) { return static_cast<float>(static_cast<double>(ns) / 1000.0); }
 
@@ -45,27 +34,23 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
       return;
     }
     rt_status = 1;
-    int64_t deadline = monotonic_ns() + period_ns;
-    int64_t previous_wake = deadline - period_ns;
+    DeadlineClock clock(period_ns);
+    int64_t previous_wake = clock.next_deadline_ns() - period_ns;
     int64_t lateness = 0;
     while (!stop.load(std::memory_order_relaxed) &&
            (options.max_cycles < 0 || cycles.load(std::memory_order_relaxed) < options.max_cycles)) {
-      const timespec ts = to_timespec(deadline);
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-      }
-      const int64_t wake = monotonic_ns();
-      controller.step_rt(wake, lateness);
+      const DeadlineClock::Tick tick = clock.wait_rt();
+      controller.step_rt(tick.wake_ns, lateness);
       const int64_t end = monotonic_ns();
       CycleSample s;
       s.cycle = cycles.fetch_add(1, std::memory_order_relaxed) + 1;
-      s.period_us = us(wake - previous_wake);
-      s.wakeup_latency_us = us(wake - deadline);
-      s.compute_us = us(end - wake);
-      lateness = end - (deadline + period_ns);  // > 0: finished after the next deadline
+      s.period_us = us(tick.wake_ns - previous_wake);
+      s.wakeup_latency_us = us(tick.latency_ns());
+      s.compute_us = us(end - tick.wake_ns);
+      lateness = end - clock.next_deadline_ns();  // > 0: finished after the next deadline
       s.overrun = lateness > 0;
       channels.samples.push(s);
-      previous_wake = wake;
-      deadline += period_ns;
+      previous_wake = tick.wake_ns;
       if (controller.last_state().shutdown_requested) break;
     }
     rt_done = true;

@@ -1,0 +1,5 @@
+add_executable(mtrf_rt_jitter rt_jitter.cpp)
+target_include_directories(mtrf_rt_jitter PRIVATE ${PROJECT_SOURCE_DIR}/tests/rt_controller)
+target_compile_definitions(mtrf_rt_jitter PRIVATE MTRF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(mtrf_rt_jitter PRIVATE mtrf::rt_controller mtrf::sim_bridge mtrf::options)
+set_target_properties(mtrf_rt_jitter PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
