@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mtrf/hw/budget.hpp"
 #include "mtrf/msg/channels.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 
@@ -48,6 +49,12 @@ Comms::Comms(const robot::Description& d, ControllerChannels& channels, Kinemati
   c->setQueueCapacity(16);
   auto* m = lcm_->subscribe(msg::channel(d.id, msg::kChannelMocap), &Comms::on_mocap, this);
   m->setQueueCapacity(1);
+  const hw::BudgetReport budget = hw::budget(robot::to_hw_layout(d), static_cast<uint32_t>(d.rates.control_hz));
+  for (const hw::BusBudget& b : budget.buses) {
+    wire_us_per_cycle_.push_back(b.wire_time_us_per_cycle);
+    frames_per_cycle_.push_back(b.frames_per_cycle);
+  }
+  last_frames_.assign(d.buses.size(), 0);
   obs_ = msg::make_observation(layout_);
   joint_state_ = msg::make_joint_state(layout_);
   status_ = msg::make_controller_status(layout_);
@@ -194,6 +201,22 @@ void Comms::publish_status(int64_t now_ns) {
   status_.compute_p99_us = compute.p99_us;
   status_.compute_max_us = compute.max_us;
   stats_.start_interval();
+  const double dt_us = last_status_ns_ < 0 ? 0.0 : static_cast<double>(now_ns - last_status_ns_) / 1000.0;
+  for (std::size_t b = 0; b < d_->buses.size() && b < static_cast<std::size_t>(state_.n_buses); ++b) {
+    const BusSnapshot& bs = state_.buses[b];
+    status_.bus_state[b] = bs.state == static_cast<uint8_t>(hw::BusState::kBusOff) ? controller_status_t::BUS_OFF
+                           : bs.state == static_cast<uint8_t>(hw::BusState::kErrorPassive)
+                               ? controller_status_t::BUS_ERROR_PASSIVE
+                               : controller_status_t::BUS_ERROR_ACTIVE;
+    status_.bus_frames_tx[b] = static_cast<int64_t>(bs.tx_frames);
+    status_.bus_frames_rx[b] = static_cast<int64_t>(bs.rx_frames);
+    status_.bus_errors[b] = static_cast<int64_t>(bs.errors);
+    const uint64_t frames = bs.tx_frames + bs.rx_frames;
+    const double cycles_worth = frames_per_cycle_[b] > 0 ? static_cast<double>(frames - last_frames_[b]) / frames_per_cycle_[b] : 0.0;
+    status_.bus_load[b] = dt_us > 0 ? static_cast<float>(cycles_worth * wire_us_per_cycle_[b] / dt_us) : 0.0F;
+    last_frames_[b] = frames;
+  }
+  last_status_ns_ = now_ns;
   status_.rejected_action = action_gate_.refusals().total;
   status_.rejected_command = command_gate_.refusals().total;
   status_.rejected_mocap = rejected_mocap_;

@@ -21,6 +21,10 @@ const ControllerConfig& checked(const ControllerConfig& c, const JointBus& bus) 
     throw std::invalid_argument("Controller: " + std::to_string(c.joints.size()) +
                                 " joints; supported 1.." + std::to_string(kMaxJoints));
   }
+  if (bus.bus_count() > static_cast<std::size_t>(kMaxBuses)) {
+    throw std::invalid_argument("Controller: " + std::to_string(bus.bus_count()) + " buses; supported up to " +
+                                std::to_string(kMaxBuses));
+  }
   if (c.joints.size() != bus.joint_count()) {
     throw std::invalid_argument("Controller: " + std::to_string(c.joints.size()) +
                                 " joints but the bus layout has " + std::to_string(bus.joint_count()));
@@ -340,6 +344,16 @@ void Controller::step_rt(int64_t now_ns, int64_t lateness_ns) noexcept {
     state_.q_setpoint_rad[j] = lim_out_.new_position[j];
     state_.tau_command_Nm[j] = tau_[j];
     state_.motor_faults[j] = motor_faults_[j];
+  }
+  state_.n_buses = static_cast<int>(bus_->bus_count());
+  for (std::size_t b = 0; b < bus_->bus_count(); ++b) {
+    const hw::BusStats st = bus_->bus(b).stats_rt();
+    const BusCounters& c = bus_->counters(b);
+    BusSnapshot& out = state_.buses[b];
+    out.state = static_cast<uint8_t>(bus_->bus(b).state_rt());
+    out.tx_frames = st.tx_frames;
+    out.rx_frames = st.rx_frames;
+    out.errors = st.error_frames + st.tx_queue_full + st.io_errors + c.decode_errors + c.tx_errors;
   }
   channels_->state.write(state_);
   flush_events_rt();

@@ -132,6 +132,15 @@ TEST(SimInTheLoop, LockstepHomesFollowsActionsHoldsAndFaultsWhenTheSimDies) {
   const auto j1 = static_cast<std::size_t>(hand[1]);
   EXPECT_NEAR(host.obs->q[j1], targets[1], 0.02) << "the finger followed the actions";
   EXPECT_EQ(host.status->rejected_action, 0) << host.status->last_reject_reason;
+  // Every bus carries one command and one reply frame per cycle: the worst-case load of the
+  // default layout, 33.8 % (docs/bus_budget.md), measured on virtual time.
+  ASSERT_EQ(host.status->n_buses, 3);
+  for (int b = 0; b < 3; ++b) {
+    EXPECT_GT(host.status->bus_frames_tx[b], 1000);
+    EXPECT_EQ(host.status->bus_state[b], controller_status_t::BUS_ERROR_ACTIVE);
+    EXPECT_NEAR(host.status->bus_load[b], 0.338, 0.05) << host.status->bus_name[b];
+  }
+  EXPECT_GT(host.status->cycles, 3000);
 
   // The host goes silent: HOLD after 200 ms of sim time = the 2nd unanswered policy step.
   const int64_t silent_from = host.obs->step;

@@ -92,6 +92,12 @@ class Comms {
   mocap_t mocap_{};
   int64_t mocap_arrival_ns_ = -1;
   bool workspace_clamped_ = false;
+  // Bus load: worst-case wire time of one cycle's frames per bus (hw budget), and the frame
+  // counters at the previous status, to turn measured frame rates into a load fraction.
+  std::vector<double> wire_us_per_cycle_;
+  std::vector<double> frames_per_cycle_;
+  std::vector<uint64_t> last_frames_;
+  int64_t last_status_ns_ = -1;
 
   // Reused messages (sized once).
   action_t action_;

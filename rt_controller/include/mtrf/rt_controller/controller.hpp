@@ -75,6 +75,14 @@ struct CommandRequest {
   int64_t session_id = 0;
 };
 
+inline constexpr int kMaxBuses = 8;
+
+struct BusSnapshot {
+  uint8_t state = 0;  // hw::BusState
+  uint64_t tx_frames = 0, rx_frames = 0;
+  uint64_t errors = 0;  // error frames + queue full + decode errors + TX refusals
+};
+
 // RT -> comms: the controller's state after a cycle.
 struct StateSnapshot {
   int64_t cycle = 0;
@@ -92,6 +100,8 @@ struct StateSnapshot {
   JointArray<double> q_rad{}, qd_rad_s{}, tau_Nm{}, temperature_C{};
   JointArray<double> q_setpoint_rad{}, tau_command_Nm{};
   JointArray<uint8_t> motor_faults{};
+  int n_buses = 0;
+  std::array<BusSnapshot, kMaxBuses> buses{};
 };
 
 struct ControllerChannels {
