@@ -1,0 +1,71 @@
+#pragma once
+// The learning host's view of one robot over LCM (DESIGN.md §5): it starts a session, reads each
+// observation_t, answers it with an action_t for that step, and watches controller_status_t.
+// It never assumes the robot is healthy: a step that comes back in HOLD is resumed, a FAULT or a
+// silent controller ends the run with a reason. Signs what it sends when given a key.
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "mtrf/msg/auth.hpp"
+#include "mtrf/msg/layout.hpp"
+#include "mtrf/msg/messages.hpp"
+
+namespace mtrf::host {
+
+// The robot cannot go on: faulted, gone silent, or refused the session. what() says which.
+class RobotError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RobotEnvConfig {
+  std::string robot_id = "dhand0";
+  std::string lcm_url;                 // "": LCM_DEFAULT_URL or LCM's default
+  msg::AuthKey key = msg::AuthKey::disabled();
+  std::chrono::milliseconds timeout{10'000};  // longest wait for a status or an observation
+};
+
+class RobotEnv {
+ public:
+  RobotEnv(msg::Layout layout, RobotEnvConfig config);
+
+  // Waits for the controller to be ready (IDLE or SAFE_IDLE), starts `session_id`, waits for RUNNING.
+  void start_session(int64_t session_id);
+  // The next observation after the last one returned (blocks up to the timeout).
+  const observation_t& next_observation();
+  // Answers `obs` with `action` (fields other than stamps and session are the caller's).
+  void send_action(const observation_t& obs, action_t action);
+
+  const std::optional<controller_status_t>& status() const { return status_; }
+  int64_t session_id() const { return session_; }
+  int64_t resumes() const { return resumes_; }
+  lcm::LCM& lcm() { return lcm_; }
+  const msg::Layout& layout() const { return layout_; }
+
+ private:
+  void on_status(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void on_observation(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void command(int8_t verb);
+  template <class Pred>
+  void spin_until(Pred pred, const char* waiting_for);
+
+  msg::Layout layout_;
+  RobotEnvConfig config_;
+  lcm::LCM lcm_;
+  std::optional<controller_status_t> status_;
+  std::optional<observation_t> latest_;
+  observation_t current_;
+  int64_t last_step_ = -1;
+  int64_t session_ = 0;
+  int64_t command_seq_ = 0;
+  int64_t action_seq_ = 0;
+  int64_t resumes_ = 0;
+};
+
+}  // namespace mtrf::host
