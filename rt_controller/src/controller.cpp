@@ -76,6 +76,11 @@ Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gra
       tau_g_(n_, 0.0),
       tau_(n_, 0.0),
       motor_faults_(n_, 0) {
+  if (config_.has_workspace) {
+    const double lo[3] = {config_.workspace_min_m[0], config_.workspace_min_m[1], config_.workspace_min_m[2]};
+    const double hi[3] = {config_.workspace_max_m[0], config_.workspace_max_m[1], config_.workspace_max_m[2]};
+    workspace_ = std::make_unique<safety::WorkspaceBox>(lo, hi);
+  }
   for (std::size_t j = 0; j < n_; ++j) {
     const JointConfig& jc = config_.joints[j];
     lim_in_.max_velocity[j] = jc.limits.velocity_rad_s;
@@ -294,6 +299,14 @@ void Controller::compute_torques_rt() {
     reseed_from_measured_rt();
   } else {
     gravity_->gravity_rt(q_.data(), tau_g_.data());
+    double ee[3];
+    if (workspace_ && gravity_->ee_position_rt(ee) && !workspace_->contains_rt(ee, config_.workspace_fault_margin_m)) {
+      safety::Event e;
+      e.code = safety::FaultCode::Workspace;
+      e.measured = ee[0];
+      e.limit = config_.workspace_fault_margin_m;
+      fault_rt(e);  // takes effect from the next cycle's torques (this one still holds the pose)
+    }
     const double scale = mode == safety::Mode::SafeIdle ? config_.safe_idle_gain_scale : 1.0;
     for (std::size_t j = 0; j < n_; ++j) {
       const JointConfig& jc = config_.joints[j];

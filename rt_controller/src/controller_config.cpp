@@ -25,6 +25,9 @@ ControllerConfig make_controller_config(const robot::Description& d) {
   c.reply_missing_cycles = d.watchdogs.reply_missing_cycles;
   c.overrun_consecutive_max = d.watchdogs.overrun_consecutive_max;
   c.overrun_single_max_periods = d.watchdogs.overrun_single_max_periods;
+  c.has_workspace = true;
+  c.workspace_min_m = d.workspace.min_m;
+  c.workspace_max_m = d.workspace.max_m;
   return c;
 }
 

@@ -138,3 +138,13 @@ void MujocoGravity::gravity_rt(const double* q_rad, double* tau_Nm) noexcept {
 }
 
 }  // namespace mtrf::rt
+
+namespace mtrf::rt {
+
+bool MujocoGravity::ee_position_rt(double* p_m) const noexcept {
+  const int s = model_->ee_site();
+  for (int i = 0; i < 3; ++i) p_m[i] = data_->site_xpos[3 * s + i];
+  return true;
+}
+
+}  // namespace mtrf::rt

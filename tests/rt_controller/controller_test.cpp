@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "loopback_rig.hpp"
+#include "mtrf/rt_controller/kinematic_model.hpp"
 
 namespace mtrf::rt {
 namespace {
@@ -268,6 +269,39 @@ TEST_F(RunningController, ResetFaultIsRefusedWhileOutsideLimits) {
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Fault);
   EXPECT_EQ(rig.state().last_command_result, static_cast<int64_t>(safety::CommandResult::RefusedOutsideLimits));
+}
+
+}  // namespace
+}  // namespace mtrf::rt
+
+namespace mtrf::rt {
+namespace {
+
+TEST(ControllerWorkspace, FaultsWhenTheMeasuredEndEffectorLeavesTheBox) {
+  LoopbackRig rig;
+  MjcfModel model(rig.description.resolve_path(rig.description.models.kinematics_mjcf), rig.description);
+  MujocoGravity gravity(model), plant_gravity(model);
+  rig.controller = std::make_unique<Controller>(rig.config, *rig.joint_bus, gravity, rig.channels);
+  rig.plant_gravity = &plant_gravity;
+  rig.q = rig.home();
+  ASSERT_TRUE(rig.bring_up());
+  rig.command(Verb::StartSession, 1);
+  rig.cycle();
+  // Joint targets that swing the arm sideways, out of the box (no IK clamp on this path).
+  std::vector<double> target = rig.home();
+  target[0] += 1.5;
+  int64_t seq = 0;
+  double t = -1;
+  for (int i = 0; i < 5000 && t < 0; ++i) {
+    if (i % 100 == 0) rig.target(target, 1, seq++);
+    rig.cycle();
+    if (rig.mode() == Mode::Fault) t = i * rig.config.period_s;
+  }
+  ASSERT_GT(t, 0.0) << "never left the box?";
+  const auto events = rig.events();
+  std::string seen;
+  for (const auto& e : events) seen += std::string(safety::to_string(e.code)) + " ";
+  EXPECT_TRUE(has_event(events, FaultCode::Workspace)) << seen;
 }
 
 }  // namespace

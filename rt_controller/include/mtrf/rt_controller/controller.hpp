@@ -58,6 +58,10 @@ struct ControllerConfig {
   double homed_tolerance_rad = 0.01;   // INIT -> IDLE once every joint is this close to home
   double homed_tolerance_rad_s = 0.05;  // ... and this slow
   int startup_listen_cycles = 5;       // cycles of zero commands before ENABLE (protocol §8)
+  // End-effector box (world frame): a measured EE outside it, grown by the margin, faults.
+  bool has_workspace = false;
+  std::array<double, 3> workspace_min_m{}, workspace_max_m{};
+  double workspace_fault_margin_m = 0.05;
 };
 
 // Comms -> RT: joint targets from one accepted action (after IK), newest wins.
@@ -151,6 +155,7 @@ class Controller {
   safety::ReplyWatchdog reply_watchdog_;
   safety::DeadlineMonitor deadline_;
   safety::EventList events_;
+  std::unique_ptr<safety::WorkspaceBox> workspace_;
 
   Limiter<Dynamic> limiter_;
   Limiter<Dynamic>::Input lim_in_;

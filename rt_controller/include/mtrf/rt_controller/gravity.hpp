@@ -9,6 +9,9 @@ class GravityModel {
   virtual ~GravityModel() = default;
   // q_rad and tau_Nm span every joint of the robot description (description order).
   virtual void gravity_rt(const double* q_rad, double* tau_Nm) noexcept = 0;
+  // The end-effector position [m, world] at the q of the last gravity_rt() call, when the model
+  // knows it (the workspace check uses it); false otherwise.
+  virtual bool ee_position_rt(double* /*p_m*/) const noexcept { return false; }
 };
 
 // No feed-forward (a robot whose joints carry no gravity load, or tests).

@@ -97,6 +97,7 @@ class MujocoGravity final : public GravityModel {
 
   // RT: tau = gravity torque at q (zero velocity, zero acceleration), description order.
   void gravity_rt(const double* q_rad, double* tau_Nm) noexcept override;
+  bool ee_position_rt(double* p_m) const noexcept override;
 
  private:
   const MjcfModel* model_;
