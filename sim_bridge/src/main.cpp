@@ -22,9 +22,11 @@
 
 #include "mtrf/hw/open_bus.hpp"
 #include "mtrf/msg/channels.hpp"
-#include "mtrf/msg/messages.hpp"
+#include "mtrf/msg/receive.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
+#include "mtrf/sim_bridge/faulty_bus.hpp"
+#include "mtrf/sim_bridge/sim_commands.hpp"
 #include "mtrf/sim_bridge/simulation.hpp"
 #include "mtrf/sim_bridge/virtual_firmware.hpp"
 
@@ -48,6 +50,23 @@ mtrf::sim::FirmwareConfig firmware_config(const mtrf::robot::Description& d) {
   return c;
 }
 
+// Validates SIM_COMMAND datagrams and applies them; refusals are counted and said once each.
+struct SimCommandReceiver {
+  mtrf::sim::SimCommands* commands;
+  mtrf::sim::Simulation* sim;
+  mtrf::msg::Layout layout;
+  int64_t refused = 0;
+  void on_message(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+    mtrf::sim_command_t c;
+    mtrf::msg::Verdict v = mtrf::msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout, c);
+    const std::string why = v ? commands->apply(c, sim->time_s()) : v.reason();
+    if (!why.empty()) {
+      ++refused;
+      std::fprintf(stderr, "sim_bridge: SIM_COMMAND refused: %s\n", why.c_str());
+    }
+  }
+};
+
 int run(int argc, char** argv) {
   CLI::App app{"sim_bridge: MuJoCo 2.2 sim-in-the-loop for rt_controller"};
   std::string robot_path, scene_path, lcm_url;
@@ -70,15 +89,25 @@ int run(int argc, char** argv) {
   const mtrf::robot::Description d = mtrf::robot::load_description(robot_path);
   const mtrf::hw::Layout layout = mtrf::robot::to_hw_layout(d);
   std::vector<std::unique_ptr<mtrf::hw::Bus>> buses;
+  std::vector<std::unique_ptr<mtrf::sim::FaultyBus>> faulty;
   std::vector<mtrf::hw::Bus*> bus_ptrs;
+  std::vector<mtrf::sim::FaultyBus*> faulty_ptrs;
   for (const auto& b : layout.buses) {
     buses.push_back(mtrf::hw::open_bus(b.spec, mtrf::hw::Backend::kShm, d.id, mtrf::hw::ShmRole::kSim));
-    bus_ptrs.push_back(buses.back().get());
+    faulty.push_back(std::make_unique<mtrf::sim::FaultyBus>(*buses.back(), seed + static_cast<uint32_t>(faulty.size())));
+    bus_ptrs.push_back(faulty.back().get());
+    faulty_ptrs.push_back(faulty.back().get());
   }
   mtrf::sim::Simulation sim(scene_path, d);
   mtrf::sim::VirtualFirmware firmware(layout, bus_ptrs, firmware_config(d));
+  mtrf::sim::SimCommands commands(layout, faulty_ptrs, firmware, sim);
   lcm::LCM lcm(lcm_url);
   if (!lcm.good()) throw std::runtime_error("cannot open LCM on '" + lcm_url + "'");
+  SimCommandReceiver receiver{&commands, &sim, mtrf::robot::to_message_layout(d)};
+  receiver.layout.sim_nq = sim.model()->nq;
+  receiver.layout.sim_nv = sim.model()->nv;
+  lcm.subscribe(mtrf::msg::channel(d.id, mtrf::msg::kChannelSimCommand), &SimCommandReceiver::on_message, &receiver)
+      ->setQueueCapacity(64);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -109,12 +138,20 @@ int run(int argc, char** argv) {
       }
       clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
     }
+    while (lcm.handleTimeout(0) > 0) {
+    }
+    commands.tick(sim.time_s());
+    for (auto* f : faulty_ptrs) f->set_time(sim.time_s());
     firmware.receive_rt(sim.time_s());
-    sim.step(firmware, period_s);
+    if (commands.paused()) {
+      sim.hold(firmware, period_s);
+    } else {
+      sim.step(firmware, period_s);
+    }
     if (sim.has_nan()) throw std::runtime_error("physics diverged (NaN) at t = " + std::to_string(sim.time_s()) + " s");
     firmware.reply_rt(sim.q(), sim.qd(), sim.tau(), false);
     ++cycle;
-    if (has_object && cycle % mocap_every == 0) {
+    if (has_object && cycle % mocap_every == 0 && !commands.mocap_dropout()) {
       sim.body_pose("object", object);
       mocap.utime = wall_utime();
       mocap.seq = cycle / mocap_every;
@@ -124,9 +161,11 @@ int run(int argc, char** argv) {
       lcm.publish(mocap_channel, &mocap);
     }
   }
-  std::fprintf(stderr, "sim_bridge: stopped after %lld periods (%.3f s simulated), %lld cycles without commands, %lld MuJoCo warnings\n",
+  std::fprintf(stderr, "sim_bridge: stopped after %lld periods (%.3f s simulated), %lld cycles without commands, %lld MuJoCo warnings, %lld faults injected, %lld set_state used (evaluation only), %lld sim commands refused\n",
                static_cast<long long>(cycle), sim.time_s(), static_cast<long long>(missed),
-               static_cast<long long>(mtrf::sim::mujoco_warning_count()));
+               static_cast<long long>(mtrf::sim::mujoco_warning_count()),
+               static_cast<long long>(commands.faults_injected()), static_cast<long long>(commands.set_state_count()),
+               static_cast<long long>(receiver.refused));
   return 0;
 }
 

@@ -84,6 +84,12 @@ void Simulation::step(VirtualFirmware& firmware, double period_s) {
   firmware.heat_rt(tau_.data(), period_s);
 }
 
+void Simulation::hold(VirtualFirmware& firmware, double period_s) {
+  read_joints();
+  firmware.torques_rt(q_.data(), qd_.data(), data_->time, tau_.data());
+  firmware.heat_rt(tau_.data(), period_s);
+}
+
 bool Simulation::body_pose(const std::string& body, BodyPose& out) const {
   const int id = mj_name2id(model_, mjOBJ_BODY, body.c_str());
   if (id < 0) return false;

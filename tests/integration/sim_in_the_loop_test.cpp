@@ -18,77 +18,16 @@
 #include "mtrf/msg/receive.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
+#include "host_fixture.hpp"
 #include "process.hpp"
 
 namespace mtrf {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
-
-constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
-
-class Host {
- public:
-  explicit Host(const robot::Description& d) : d_(d), layout_(robot::to_message_layout(d)), lcm_(kUrl) {
-    lcm_.subscribe(msg::channel(d.id, msg::kChannelControllerStatus), &Host::on_status, this);
-    lcm_.subscribe(msg::channel(d.id, msg::kChannelObservation), &Host::on_obs, this);
-  }
-  bool good() { return lcm_.good(); }
-  void spin(std::chrono::milliseconds for_at_most) { lcm_.handleTimeout(static_cast<int>(for_at_most.count())); }
-  // Spins until pred() or the wall-clock deadline; true if pred() held.
-  template <class Pred>
-  bool spin_until(Pred pred, std::chrono::milliseconds timeout) {
-    const auto until = Clock::now() + timeout;
-    while (!pred()) {
-      if (Clock::now() > until) return false;
-      spin(20ms);
-    }
-    return true;
-  }
-  void command(int8_t verb, int64_t session) {
-    command_t c = msg::make_command(verb, session);
-    c.utime = 1;
-    c.seq = command_seq_++;
-    lcm_.publish(msg::channel(d_.id, msg::kChannelCommand), &c);
-  }
-  void act(const observation_t& seen, const std::vector<double>& hand_targets, int64_t session) {
-    action_t a = msg::make_action(layout_);
-    a.utime = 1;
-    a.seq = action_seq_++;
-    a.session_id = session;
-    a.obs_step = seen.step;
-    a.hand_q_target = hand_targets;
-    std::copy(std::begin(seen.ee_pos), std::end(seen.ee_pos), a.ee_pos_target);  // arm holds still
-    std::copy(std::begin(seen.ee_quat), std::end(seen.ee_quat), a.ee_quat_target);
-    lcm_.publish(msg::channel(d_.id, msg::kChannelAction), &a);
-  }
-  std::optional<controller_status_t> status;
-  std::optional<observation_t> obs;
-  int64_t obs_count = 0;
-
- private:
-  void on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    controller_status_t s;
-    if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, s)) status = s;
-  }
-  void on_obs(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    observation_t o;
-    if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, o)) {
-      obs = o;
-      ++obs_count;
-    }
-  }
-  const robot::Description& d_;
-  msg::Layout layout_;
-  lcm::LCM lcm_;
-  int64_t command_seq_ = 0;
-  int64_t action_seq_ = 0;
-};
-
-std::string log_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("mtrf_" + name + "_" + std::to_string(getpid()) + ".log")).string();
-}
+using testing::Host;
+using testing::kUrl;
+using testing::log_path;
 
 TEST(SimInTheLoop, LockstepHomesFollowsActionsHoldsAndFaultsWhenTheSimDies) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";

@@ -35,6 +35,8 @@ class Simulation {
   void set_home();
   // One control period of physics: the firmware's torques applied each physics step.
   void step(VirtualFirmware& firmware, double period_s);
+  // Paused physics: time and state stand still, the firmware's watchdogs and thermal model run.
+  void hold(VirtualFirmware& firmware, double period_s);
 
   double time_s() const { return data_->time; }
   const double* q() const { return q_.data(); }    // robot joints, description order

@@ -1,0 +1,136 @@
+// Fault injection end to end (DESIGN.md §8, docs/safety.md): sim_bridge injects each fault on
+// SIM_COMMAND, the unchanged rt_controller must react as docs/safety.md says, within its deadline,
+// and recover through the documented path (clear the cause, reset_fault -> IDLE). Real processes,
+// lockstep over the shared-memory buses, host over UDP multicast in a private namespace.
+//
+// Deadlines are checked in controller cycles from CTRL_STATUS (published every 10 cycles), so a
+// "within N cycles" here has a resolution of 10 cycles; the exact per-cycle deadlines are
+// asserted by tests/rt_controller/controller_test.cpp.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "host_fixture.hpp"
+#include "mtrf/robot_description/loader.hpp"
+#include "process.hpp"
+
+namespace mtrf {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::Host;
+using testing::kUrl;
+using testing::log_path;
+using S = sim_command_t;
+using C = controller_status_t;
+
+class SimFaults : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+    d = robot::load_description(root + "/config/robots/dhand_sawyer.yaml");
+    host = std::make_unique<Host>(d);
+    sim = std::make_unique<testing::Process>(
+        std::vector<std::string>{MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene", root + "/models/scenes/valve.xml",
+                                 "--lockstep", "--lcm-url", kUrl},
+        log_path("faults_sim"));
+    ctrl = std::make_unique<testing::Process>(
+        std::vector<std::string>{MTRF_RT_CONTROLLER, "--robot", d.source_path, "--bus", "shm", "--lockstep", "--no-auth",
+                                 "--lcm-url", kUrl},
+        log_path("faults_ctrl"));
+    ASSERT_TRUE(wait_mode(C::MODE_IDLE, 30s)) << ctrl->log();
+  }
+  bool wait_mode(int8_t mode, std::chrono::milliseconds timeout) {
+    return host->spin_until([&] { return host->status && host->status->mode == mode; }, timeout);
+  }
+  // Injects `fault` and returns the controller cycles from the last status before it to the first
+  // status showing FAULT (or -1 if none within 10 s).
+  int64_t cycles_to_fault(int8_t fault, const std::string& target, double value, double duration_s) {
+    host->spin(30ms);
+    const int64_t before = host->status->cycles;
+    host->sim(S::VERB_INJECT_FAULT, fault, target, value, duration_s);
+    if (!wait_mode(C::MODE_FAULT, 10s)) return -1;
+    return host->status->cycles - before;
+  }
+  // Clears the cause, resets the fault and expects IDLE.
+  void recover(int8_t fault, const std::string& target) {
+    host->sim(S::VERB_CLEAR_FAULT, fault, target, 0, 0);
+    host->spin(50ms);
+    host->command(command_t::VERB_RESET_FAULT, 0);
+    ASSERT_TRUE(wait_mode(C::MODE_IDLE, 10s)) << "not back to IDLE after reset_fault\n" << ctrl->log();
+    EXPECT_EQ(host->status->fault_bits, 0);
+  }
+  bool fault_bit(int16_t code) const { return (host->status->fault_bits & (int64_t{1} << code)) != 0; }
+
+  const std::string root = MTRF_SOURCE_DIR;
+  robot::Description d;
+  std::unique_ptr<Host> host;
+  std::unique_ptr<testing::Process> sim, ctrl;
+};
+
+TEST_F(SimFaults, MotorDriverFaultFaultsWithinTwoStatusPeriodsAndResets) {
+  const int64_t cycles = cycles_to_fault(S::FAULT_MOTOR_FAULT, "mf_j2", 0, 0);
+  ASSERT_GE(cycles, 0) << ctrl->log();
+  EXPECT_LE(cycles, 30);
+  EXPECT_TRUE(fault_bit(safety_event_t::CODE_MOTOR_FAULT));
+  recover(S::FAULT_MOTOR_FAULT, "mf_j2");
+}
+
+TEST_F(SimFaults, BusOffFaultsOnMissingRepliesAndRecoversWhenTheBusReturns) {
+  const int64_t cycles = cycles_to_fault(S::FAULT_BUS_OFF, "fingers12", 0, 0.05);
+  ASSERT_GE(cycles, 0) << ctrl->log();
+  EXPECT_LE(cycles, 30) << "reply timeout after 5 missing cycles";
+  EXPECT_TRUE(fault_bit(safety_event_t::CODE_REPLY_TIMEOUT));
+  host->spin(100ms);  // the 50 ms bus-off has expired by itself
+  recover(S::FAULT_ALL, "");
+}
+
+TEST_F(SimFaults, EncoderSpikeFaultsAndResetsAfterTheEncoderIsBack) {
+  const int64_t cycles = cycles_to_fault(S::FAULT_ENCODER_SPIKE, "arm_j3", 0.3, 0);
+  ASSERT_GE(cycles, 0) << ctrl->log();
+  EXPECT_LE(cycles, 30);
+  EXPECT_TRUE(fault_bit(safety_event_t::CODE_ENCODER_SPIKE));
+  recover(S::FAULT_ENCODER_SPIKE, "arm_j3");
+}
+
+TEST_F(SimFaults, EstopCutsMotorPowerAndFaults) {
+  const int64_t cycles = cycles_to_fault(S::FAULT_ESTOP, "", 0, 0);
+  ASSERT_GE(cycles, 0) << ctrl->log();
+  EXPECT_LE(cycles, 30);
+  EXPECT_TRUE(fault_bit(safety_event_t::CODE_MOTOR_FAULT)) << "UNDER_VOLTAGE on every drive";
+  recover(S::FAULT_ESTOP, "");
+}
+
+TEST_F(SimFaults, MocapDropoutMarksTheObjectInvalidThenValidAgain) {
+  ASSERT_TRUE(host->spin_until([&] { return host->obs && host->obs->object_valid == 1; }, 10s));
+  host->sim(S::VERB_INJECT_FAULT, S::FAULT_MOCAP_DROPOUT, "", 0, 0);
+  ASSERT_TRUE(host->spin_until([&] { return host->obs && host->obs->object_valid == 0; }, 10s));
+  EXPECT_EQ(host->status->mode, C::MODE_IDLE) << "stale mocap does not move or fault the robot";
+  host->sim(S::VERB_CLEAR_FAULT, S::FAULT_MOCAP_DROPOUT, "", 0, 0);
+  ASSERT_TRUE(host->spin_until([&] { return host->obs && host->obs->object_valid == 1; }, 10s));
+}
+
+TEST_F(SimFaults, RareFrameLossIsRiddenThroughWithoutAFault) {
+  host->sim(S::VERB_INJECT_FAULT, S::FAULT_FRAME_DROP, "", 0.02, 0);
+  host->spin(30ms);
+  const int64_t start = host->status->cycles;
+  ASSERT_TRUE(host->spin_until([&] { return host->status->cycles > start + 3000; }, 20s));
+  EXPECT_EQ(host->status->mode, C::MODE_IDLE) << "2 % loss never makes 5 consecutive misses here";
+  host->sim(S::VERB_CLEAR_FAULT, S::FAULT_FRAME_DROP, "", 0, 0);
+}
+
+TEST_F(SimFaults, PushedObjectStaysInsideTheArena) {
+  ASSERT_TRUE(host->spin_until([&] { return host->obs && host->obs->object_valid == 1; }, 10s));
+  const double x0 = host->obs->object_pos[0];
+  host->sim(S::VERB_INJECT_FAULT, S::FAULT_OBJECT_PUSH, "", 2.0, 0);
+  const int64_t step0 = host->obs->step;
+  ASSERT_TRUE(host->spin_until([&] { return host->obs->step > step0 + 20; }, 20s));
+  EXPECT_GT(host->obs->object_pos[0], x0 + 0.05) << "the object moved away";
+  // models/scenes/arena.xml: interior x 0.35..1.0 m, y -0.45..0.45 m.
+  EXPECT_LT(host->obs->object_pos[0], 1.0);
+  EXPECT_GT(host->obs->object_pos[2], -0.01) << "still on the table";
+}
+
+}  // namespace
+}  // namespace mtrf
