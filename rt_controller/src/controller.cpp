@@ -230,17 +230,11 @@ void Controller::choose_limiter_target_rt() {
   const safety::Mode mode = modes_.mode();
   if (mode != last_mode_) {
     if (mode == safety::Mode::Hold) {
-      // Brake: aim where a jerk-limited stop from the current setpoint ends (v|v|/2A + vA/2J),
-      // so the limiter decelerates within its limits and does not swing back.
-      for (std::size_t j = 0; j < n_; ++j) {
-        const double v = lim_out_.new_velocity[j];
-        const double a_max = config_.joints[j].acceleration_rad_s2;
-        const double j_max = config_.joints[j].jerk_rad_s3;
-        hold_target_[j] = lim_out_.new_position[j] + v * std::abs(v) / (2 * a_max) + v * a_max / (2 * j_max);
-      }
-      std::vector<double>& t = hold_target_;
-      if (soft_.clamp_rt(t.data(), mode, events_) < 0) {
-        std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), t.begin());
+      // Brake: aim at the limiter's own time-optimal stopping point from the current setpoint,
+      // so every joint decelerates within its limits and does not swing back.
+      if (is_error(limiter_.stopping_positions_rt(lim_in_, hold_target_)) ||
+          soft_.clamp_rt(hold_target_.data(), mode, events_) < 0) {
+        std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), hold_target_.begin());
       }
     } else if (mode == safety::Mode::SafeIdle || mode == safety::Mode::Idle) {
       if (last_mode_ != safety::Mode::Init) {

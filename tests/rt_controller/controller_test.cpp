@@ -136,13 +136,16 @@ TEST_F(RunningController, HoldsAt200msWithoutActionsAndStopsWithinLimits) {
   const double hold_after_s = static_cast<double>(rig.now_ns - last_action_ns) * 1e-9;
   EXPECT_NEAR(hold_after_s, 0.200, 0.0015) << "HOLD on the first cycle at 200 ms";
   EXPECT_TRUE(has_event(rig.events(), FaultCode::ActionTimeout));
-  // Decelerates to a stop: setpoint velocity reaches zero and never exceeds its limit.
+  // Decelerates to a stop: the setpoint keeps moving forward (no swing back), its speed never
+  // exceeds the limit, and it reaches zero.
   const double v_max = rig.config.joints[10].limits.velocity_rad_s;
   double previous = rig.state().q_setpoint_rad[10];
   double speed = 0;
   for (int i = 0; i < 1500; ++i) {
     rig.cycle();
-    speed = std::abs(rig.state().q_setpoint_rad[10] - previous) / rig.config.period_s;
+    const double step = rig.state().q_setpoint_rad[10] - previous;
+    ASSERT_GE(step, -1e-12) << "swung back at cycle " << i;  // the motion was positive
+    speed = std::abs(step) / rig.config.period_s;
     previous = rig.state().q_setpoint_rad[10];
     ASSERT_LE(speed, v_max * (1 + 1e-9));
   }
