@@ -26,7 +26,10 @@
     <default class="dhs_arm">
       <!-- Armature ~ reflected rotor inertia through the harmonic drive, damping ~ drive and
            series-elastic losses: plausible values, not published. -->
-      <joint type="hinge" axis="0 0 1" limited="true" armature="0.3" damping="5"/>
+      <!-- margin: the joint-limit constraint engages 0.01 rad inside the range, so a limp joint
+           resting on its mechanical stop still reads inside the controller's hard limit (the
+           YAML range) and a reset_fault is possible without moving it by hand. -->
+      <joint type="hinge" axis="0 0 1" limited="true" armature="0.3" damping="5" margin="0.01"/>
       <geom type="capsule" contype="2" conaffinity="1" condim="3" friction="0.8 0.005 0.0001"
             rgba="0.70 0.12 0.12 1"/>
       <motor ctrllimited="true" gear="1"/>
@@ -34,7 +37,7 @@
     <default class="dhs_hand">
       <!-- Smart-servo joints (D'Hand / ROBEL class, DESIGN.md §10): gearbox reflected inertia
            and friction dominate the tiny link inertias, which keeps 1 ms steps stable. -->
-      <joint type="hinge" limited="true" armature="0.002" damping="0.1"/>
+      <joint type="hinge" limited="true" armature="0.002" damping="0.1" margin="0.01"/>
       <geom type="capsule" contype="4" conaffinity="9" condim="3" friction="1.0 0.01 0.0002"
             rgba="0.25 0.25 0.28 1"/>
       <motor ctrllimited="true" gear="1"/>

@@ -29,6 +29,7 @@ class Host {
   explicit Host(const robot::Description& d) : d_(d), layout_(robot::to_message_layout(d)), lcm_(kUrl) {
     lcm_.subscribe(msg::channel(d.id, msg::kChannelControllerStatus), &Host::on_status, this);
     lcm_.subscribe(msg::channel(d.id, msg::kChannelObservation), &Host::on_obs, this);
+    lcm_.subscribe(msg::channel(d.id, msg::kChannelSafetyEvent), &Host::on_event, this)->setQueueCapacity(1000);
   }
   bool good() { return lcm_.good(); }
   void spin(std::chrono::milliseconds for_at_most) { lcm_.handleTimeout(static_cast<int>(for_at_most.count())); }
@@ -70,6 +71,7 @@ class Host {
     lcm_.publish(msg::channel(d_.id, msg::kChannelAction), &a);
   }
   std::optional<controller_status_t> status;
+  std::vector<std::string> events;  // safety_event_t.detail with the mode change, in arrival order
   std::optional<observation_t> obs;
   int64_t obs_count = 0;
 
@@ -77,6 +79,12 @@ class Host {
   void on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     controller_status_t s;
     if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, s)) status = s;
+  }
+  void on_event(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    safety_event_t e;
+    if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, e)) {
+      events.push_back(e.detail + " (" + std::to_string(e.mode_before) + "->" + std::to_string(e.mode_after) + ")");
+    }
   }
   void on_obs(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     observation_t o;

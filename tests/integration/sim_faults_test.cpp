@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 
 #include "host_fixture.hpp"
@@ -57,10 +58,33 @@ class SimFaults : public ::testing::Test {
   void recover(int8_t fault, const std::string& target) {
     host->sim(S::VERB_CLEAR_FAULT, fault, target, 0, 0);
     host->spin(50ms);
-    host->command(command_t::VERB_RESET_FAULT, 0);
-    ASSERT_TRUE(wait_mode(C::MODE_IDLE, 10s)) << "not back to IDLE after reset_fault\n" << ctrl->log();
+    // reset_fault is refused (and must be sent again) while the measured state is outside a hard
+    // limit or a reply is missing in the cycle it arrives; an operator retries, so does this test,
+    // at most 3 times.
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      host->command(command_t::VERB_RESET_FAULT, 0);
+      if (wait_mode(C::MODE_IDLE, 2s)) break;
+      ++reset_retries;
+    }
+    std::string outside;
+    if (host->obs) {
+      for (std::size_t j = 0; j < d.joints.size(); ++j) {
+        const auto& l = d.joints[j].limits;
+        const double q = host->obs->q[j], qd = host->obs->qd[j];
+        if (q < l.position_min_rad || q > l.position_max_rad || std::abs(qd) > 1.5 * l.velocity_rad_s) {
+          outside += d.joints[j].name + " q=" + std::to_string(q) + " qd=" + std::to_string(qd) + "; ";
+        }
+      }
+    }
+    ASSERT_TRUE(wait_mode(C::MODE_IDLE, 10s))
+        << "events: " << [&] { std::string all; for (const auto& e : host->events) all += e + "; "; return all; }()
+        << "\noutside: " << outside << " not back to IDLE after reset_fault: mode " << int{host->status->mode} << ", fault bits "
+        << host->status->fault_bits << ", worst reply joint " << host->status->worst_reply_joint << "\n"
+        << ctrl->log() << sim->log();
     EXPECT_EQ(host->status->fault_bits, 0);
+    RecordProperty("reset_retries", reset_retries);
   }
+  int reset_retries = 0;
   bool fault_bit(int16_t code) const { return (host->status->fault_bits & (int64_t{1} << code)) != 0; }
 
   const std::string root = MTRF_SOURCE_DIR;
