@@ -1,4 +1,4 @@
-# mtrf_add_gtest(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [TIMEOUT <s>])
+# mtrf_add_gtest(<name> SOURCES <files...> LIBS <targets...> [LABELS <label>] [TIMEOUT <s>])
 # Builds one GoogleTest executable and registers each of its tests with CTest. Labels let a user run
 # a slice: `ctest -L unit`, `ctest -L integration`, `ctest -L fault`.
 function(mtrf_add_gtest name)
@@ -12,6 +12,12 @@ function(mtrf_add_gtest name)
   endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
+  endif()
+  # gtest_discover_tests (CMake 3.25) writes PROPERTIES values unquoted into its generated file,
+  # so a label list would turn into stray property names: one label per executable.
+  list(LENGTH ARG_LABELS n_labels)
+  if(n_labels GREATER 1)
+    message(FATAL_ERROR "mtrf_add_gtest(${name}): one label only (got ${ARG_LABELS})")
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
                        DISCOVERY_TIMEOUT 60)

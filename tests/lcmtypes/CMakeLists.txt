@@ -19,7 +19,7 @@ mtrf_add_gtest(lcmtypes_tests
 mtrf_add_gtest(lcmtypes_decode_robustness_tests
   SOURCES decode_robustness_test.cpp largest_allocation.cpp
   LIBS mtrf::lcmtypes
-  LABELS unit fuzz)
+  LABELS unit)
 
 # Real UDP multicast: run inside a private network namespace (scripts/netns-run), never on the
 # host network. Registered directly (not discovered) so CTest can wrap it.

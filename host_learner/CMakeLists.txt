@@ -1,0 +1,56 @@
+# host_learner: the learning host (../shared/DESIGN.md §9). See README.md in this folder.
+
+# mtrf::sac — the SAC engine: networks, losses, Adam, replay buffer, checkpoints, acting snapshot.
+# Depends only on Eigen, yaml-cpp (config) and, when found, OpenMP (Eigen's two-thread GEMM).
+add_library(mtrf_sac
+  src/sac/adam.cpp
+  src/sac/checkpoint.cpp
+  src/sac/crc32.cpp
+  src/sac/heap_tuning.cpp
+  src/sac/linear.cpp
+  src/sac/mlp.cpp
+  src/sac/policy_mailbox.cpp
+  src/sac/policy_snapshot.cpp
+  src/sac/replay_buffer.cpp
+  src/sac/rng.cpp
+  src/sac/sac_agent.cpp
+  src/sac/sac_config.cpp
+  src/sac/sac_learner.cpp
+  src/sac/squashed_gaussian.cpp
+  src/sac/threads.cpp
+)
+add_library(mtrf::sac ALIAS mtrf_sac)
+target_include_directories(mtrf_sac PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mtrf_sac PUBLIC Eigen3::Eigen PRIVATE yaml-cpp mtrf::options)
+# GCC 12 reports false '(may be) used uninitialized' warnings inside its own AVX-512 intrinsics
+# (_mm512_undefined_ps, GCC bug 105593) when Eigen is built with -march=native on AVX-512 CPUs:
+# -Wmaybe-uninitialized in Release, -Wuninitialized with the sanitizers. PUBLIC because every
+# consumer that instantiates Eigen kernels hits the same false positive.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(mtrf_sac PUBLIC -Wno-maybe-uninitialized)
+  if(MTRF_SANITIZE OR MTRF_TSAN)
+    target_compile_options(mtrf_sac PUBLIC -Wno-uninitialized)
+  endif()
+endif()
+
+# Eigen parallelises its matrix products with OpenMP. It is PUBLIC on purpose: every translation
+# unit that includes Eigen and links mtrf::sac must agree on EIGEN_HAS_OPENMP (one definition rule).
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(mtrf_sac PUBLIC OpenMP::OpenMP_CXX)
+else()
+  message(STATUS "mtrf_sac: OpenMP not found, the SAC engine runs single-threaded")
+endif()
+
+# ---- the host side of the robot (lead): LCM environment, tasks, the host_learner process -------
+add_library(mtrf_host
+  src/host/robot_env.cpp
+  src/host/recenter_task.cpp)
+add_library(mtrf::host ALIAS mtrf_host)
+target_include_directories(mtrf_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mtrf_host PUBLIC mtrf::lcmtypes PRIVATE mtrf::options)
+
+add_executable(host_learner src/host/main.cpp)
+target_link_libraries(host_learner PRIVATE mtrf::host mtrf::sac mtrf::robot_description mtrf::robot_bindings
+                                           CLI11::CLI11 mtrf::options)
+set_target_properties(host_learner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
