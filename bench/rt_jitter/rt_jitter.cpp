@@ -25,9 +25,12 @@ int main(int argc, char** argv) {
   double seconds = 10;
   rt::RtSetup setup;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--priority") == 0) setup.priority = std::atoi(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--cpu") == 0) setup.cpu = std::atoi(argv[i + 1]);
+    if (std::strcmp(argv[i], "--seconds") == 0)
+      seconds = std::atof(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--priority") == 0)
+      setup.priority = std::atoi(argv[i + 1]);
+    else if (std::strcmp(argv[i], "--cpu") == 0)
+      setup.cpu = std::atoi(argv[i + 1]);
   }
   rt::testing::LoopbackRig rig;
   rig.q = rig.home();
@@ -43,7 +46,8 @@ int main(int argc, char** argv) {
     double t = 0;
     while (!stop.load()) {
       bool got = false;
-      for (hw::Bus* b : sim_ends) got = b->wait_rt(std::chrono::milliseconds(5)) == hw::WaitResult::kReady || got;
+      for (hw::Bus* b : sim_ends)
+        got = b->wait_rt(std::chrono::milliseconds(5)) == hw::WaitResult::kReady || got;
       if (!got) continue;
       rig.firmware->receive_rt(t);
       rig.firmware->torques_rt(rig.q.data(), rig.qd.data(), t, rig.tau.data());
@@ -77,10 +81,15 @@ int main(int argc, char** argv) {
   std::vector<double> sorted = latency_us;
   std::sort(sorted.begin(), sorted.end());
   auto pct = [&](double p) {
-    return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size()))) - 1)];
+    return sorted[std::min(
+        sorted.size() - 1,
+        static_cast<std::size_t>(std::ceil(p * static_cast<double>(sorted.size()))) - 1)];
   };
-  std::printf("{\"source\": \"rt_controller\", \"seconds\": %.1f, \"cycles\": %zu, \"p50_us\": %.1f, \"p99_us\": %.1f, \"max_us\": %.1f, \"overruns\": %lld, \"mode\": \"%s\", \"rt_setup\": \"%s\"}\n",
-              seconds, cycles, pct(0.50), pct(0.99), sorted.back(), static_cast<long long>(overruns),
-              safety::to_string(rig.mode()), rt_report.c_str());
+  std::printf(
+      "{\"source\": \"rt_controller\", \"seconds\": %.1f, \"cycles\": %zu, \"p50_us\": %.1f, "
+      "\"p99_us\": %.1f, \"max_us\": %.1f, \"overruns\": %lld, \"mode\": \"%s\", \"rt_setup\": "
+      "\"%s\"}\n",
+      seconds, cycles, pct(0.50), pct(0.99), sorted.back(), static_cast<long long>(overruns),
+      safety::to_string(rig.mode()), rt_report.c_str());
   return 0;
 }

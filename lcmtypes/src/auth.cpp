@@ -1,15 +1,15 @@
 #include "mtrf/msg/auth.hpp"
 
-#include <openssl/crypto.h>
-#include <openssl/evp.h>
-#include <openssl/hmac.h>
-#include <sys/stat.h>
-
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <sys/stat.h>
 #include <vector>
+
+#include <openssl/crypto.h>
+#include <openssl/evp.h>
+#include <openssl/hmac.h>
 
 namespace mtrf::msg {
 namespace {
@@ -70,7 +70,9 @@ AuthKey AuthKey::load(const std::string& path) {
   return from_bytes(secret);
 }
 
-AuthKey AuthKey::disabled() { return AuthKey(); }
+AuthKey AuthKey::disabled() {
+  return AuthKey();
+}
 
 AuthKey AuthKey::from_bytes(const std::string& secret) {
   if (secret.size() < kMinKeyBytes) {
@@ -83,9 +85,17 @@ AuthKey AuthKey::from_bytes(const std::string& secret) {
   return k;
 }
 
-void sign(action_t& m, const AuthKey& key) { sign_impl(m, key); }
-void sign(command_t& m, const AuthKey& key) { sign_impl(m, key); }
-bool verify(const action_t& m, const AuthKey& key) { return verify_impl(m, key); }
-bool verify(const command_t& m, const AuthKey& key) { return verify_impl(m, key); }
+void sign(action_t& m, const AuthKey& key) {
+  sign_impl(m, key);
+}
+void sign(command_t& m, const AuthKey& key) {
+  sign_impl(m, key);
+}
+bool verify(const action_t& m, const AuthKey& key) {
+  return verify_impl(m, key);
+}
+bool verify(const command_t& m, const AuthKey& key) {
+  return verify_impl(m, key);
+}
 
 }  // namespace mtrf::msg

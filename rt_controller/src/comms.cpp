@@ -49,7 +49,8 @@ Comms::Comms(const robot::Description& d, ControllerChannels& channels, Kinemati
   c->setQueueCapacity(16);
   auto* m = lcm_->subscribe(msg::channel(d.id, msg::kChannelMocap), &Comms::on_mocap, this);
   m->setQueueCapacity(1);
-  const hw::BudgetReport budget = hw::budget(robot::to_hw_layout(d), static_cast<uint32_t>(d.rates.control_hz));
+  const hw::BudgetReport budget =
+      hw::budget(robot::to_hw_layout(d), static_cast<uint32_t>(d.rates.control_hz));
   for (const hw::BusBudget& b : budget.buses) {
     wire_us_per_cycle_.push_back(b.wire_time_us_per_cycle);
     frames_per_cycle_.push_back(b.frames_per_cycle);
@@ -84,8 +85,10 @@ void Comms::on_action(const lcm::ReceiveBuffer* rbuf, const std::string& /*chann
   }
   // Arm: IK from the current setpoint to the target pose clamped into the workspace box.
   Pose target;
-  std::copy(std::begin(action_.ee_pos_target), std::end(action_.ee_pos_target), target.pos_m.begin());
-  std::copy(std::begin(action_.ee_quat_target), std::end(action_.ee_quat_target), target.quat_wxyz.begin());
+  std::copy(std::begin(action_.ee_pos_target), std::end(action_.ee_pos_target),
+            target.pos_m.begin());
+  std::copy(std::begin(action_.ee_quat_target), std::end(action_.ee_quat_target),
+            target.quat_wxyz.begin());
   const bool clamped = workspace_.clamp_rt(target.pos_m.data());
   if (clamped != workspace_clamped_) {
     safety::Event e;
@@ -97,9 +100,12 @@ void Comms::on_action(const lcm::ReceiveBuffer* rbuf, const std::string& /*chann
     workspace_clamped_ = clamped;
   }
   if (!arm_joints_.empty()) {
-    std::vector<double> q(state_.q_setpoint_rad.begin(), state_.q_setpoint_rad.begin() + static_cast<std::ptrdiff_t>(d_->joints.size()));
+    std::vector<double> q(
+        state_.q_setpoint_rad.begin(),
+        state_.q_setpoint_rad.begin() + static_cast<std::ptrdiff_t>(d_->joints.size()));
     kinematics_->solve(target, q.data());
-    for (int j : arm_joints_) t.q_target_rad[static_cast<std::size_t>(j)] = q[static_cast<std::size_t>(j)];
+    for (int j : arm_joints_)
+      t.q_target_rad[static_cast<std::size_t>(j)] = q[static_cast<std::size_t>(j)];
   }
   channels_->targets.write(t);
 }
@@ -111,7 +117,9 @@ void Comms::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*chan
 
 void Comms::on_mocap(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   mocap_t m;
-  if (msg::Verdict v = msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, m); !v) {
+  if (msg::Verdict v = msg::decode_and_validate(
+          rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, m);
+      !v) {
     ++rejected_mocap_;
     last_reject_reason_ = v.reason();
     return;
@@ -185,12 +193,14 @@ void Comms::publish_status(int64_t now_ns) {
   status_.action_age_us = state_.action_age_ns < 0 ? -1 : state_.action_age_ns / 1000;
   status_.mocap_age_us = mocap_arrival_ns_ < 0 ? -1 : (now_ns - mocap_arrival_ns_) / 1000;
   status_.worst_reply_joint = state_.worst_reply_joint;
-  status_.worst_reply_age_us = state_.worst_reply_joint < 0
-                                   ? 0
-                                   : static_cast<int64_t>(state_.worst_reply_missing_cycles * 1e6 / d_->rates.control_hz);
+  status_.worst_reply_age_us =
+      state_.worst_reply_joint < 0
+          ? 0
+          : static_cast<int64_t>(state_.worst_reply_missing_cycles * 1e6 / d_->rates.control_hz);
   status_.cycles = stats_.cycles();
   status_.overruns = stats_.overruns();
-  const Summary period = stats_.period(), latency = stats_.wakeup_latency(), compute = stats_.compute();
+  const Summary period = stats_.period(), latency = stats_.wakeup_latency(),
+                compute = stats_.compute();
   status_.period_mean_us = period.mean_us;
   status_.period_p99_us = period.p99_us;
   status_.period_max_us = period.max_us;
@@ -201,10 +211,13 @@ void Comms::publish_status(int64_t now_ns) {
   status_.compute_p99_us = compute.p99_us;
   status_.compute_max_us = compute.max_us;
   stats_.start_interval();
-  const double dt_us = last_status_ns_ < 0 ? 0.0 : static_cast<double>(now_ns - last_status_ns_) / 1000.0;
-  for (std::size_t b = 0; b < d_->buses.size() && b < static_cast<std::size_t>(state_.n_buses); ++b) {
+  const double dt_us =
+      last_status_ns_ < 0 ? 0.0 : static_cast<double>(now_ns - last_status_ns_) / 1000.0;
+  for (std::size_t b = 0; b < d_->buses.size() && b < static_cast<std::size_t>(state_.n_buses);
+       ++b) {
     const BusSnapshot& bs = state_.buses[b];
-    status_.bus_state[b] = bs.state == static_cast<uint8_t>(hw::BusState::kBusOff) ? controller_status_t::BUS_OFF
+    status_.bus_state[b] = bs.state == static_cast<uint8_t>(hw::BusState::kBusOff)
+                               ? controller_status_t::BUS_OFF
                            : bs.state == static_cast<uint8_t>(hw::BusState::kErrorPassive)
                                ? controller_status_t::BUS_ERROR_PASSIVE
                                : controller_status_t::BUS_ERROR_ACTIVE;
@@ -212,18 +225,22 @@ void Comms::publish_status(int64_t now_ns) {
     status_.bus_frames_rx[b] = static_cast<int64_t>(bs.rx_frames);
     status_.bus_errors[b] = static_cast<int64_t>(bs.errors);
     const uint64_t frames = bs.tx_frames + bs.rx_frames;
-    const double cycles_worth = frames_per_cycle_[b] > 0 ? static_cast<double>(frames - last_frames_[b]) / frames_per_cycle_[b] : 0.0;
-    status_.bus_load[b] = dt_us > 0 ? static_cast<float>(cycles_worth * wire_us_per_cycle_[b] / dt_us) : 0.0F;
+    const double cycles_worth =
+        frames_per_cycle_[b] > 0
+            ? static_cast<double>(frames - last_frames_[b]) / frames_per_cycle_[b]
+            : 0.0;
+    status_.bus_load[b] =
+        dt_us > 0 ? static_cast<float>(cycles_worth * wire_us_per_cycle_[b] / dt_us) : 0.0F;
     last_frames_[b] = frames;
   }
   last_status_ns_ = now_ns;
   status_.rejected_action = action_gate_.refusals().total;
   status_.rejected_command = command_gate_.refusals().total;
   status_.rejected_mocap = rejected_mocap_;
-  status_.last_reject_reason = !action_gate_.refusals().last_reason.empty() ? action_gate_.refusals().last_reason
-                               : !command_gate_.refusals().last_reason.empty()
-                                   ? command_gate_.refusals().last_reason
-                                   : last_reject_reason_;
+  status_.last_reject_reason =
+      !action_gate_.refusals().last_reason.empty()    ? action_gate_.refusals().last_reason
+      : !command_gate_.refusals().last_reason.empty() ? command_gate_.refusals().last_reason
+                                                      : last_reject_reason_;
   publish(std::string(msg::kChannelControllerStatus), status_);
 }
 
@@ -258,7 +275,9 @@ bool Comms::exchange_observation(int64_t now_ns, int timeout_ms) {
   publish_observation(now_ns);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   while (answered_step_ < step) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now())
+                          .count();
     if (left <= 0) return false;
     if (!wait_inbound(static_cast<int>(std::min<int64_t>(left, 50)), now_ns)) return false;
   }

@@ -14,7 +14,9 @@ std::vector<safety::JointLimits> limits_of(const ControllerConfig& c) {
   return out;
 }
 
-int64_t to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+int64_t to_ns(double s) {
+  return static_cast<int64_t>(std::llround(s * 1e9));
+}
 
 const ControllerConfig& checked(const ControllerConfig& c, const JointBus& bus) {
   if (c.joints.empty() || c.joints.size() > kMaxJoints) {
@@ -22,12 +24,13 @@ const ControllerConfig& checked(const ControllerConfig& c, const JointBus& bus) 
                                 " joints; supported 1.." + std::to_string(kMaxJoints));
   }
   if (bus.bus_count() > static_cast<std::size_t>(kMaxBuses)) {
-    throw std::invalid_argument("Controller: " + std::to_string(bus.bus_count()) + " buses; supported up to " +
-                                std::to_string(kMaxBuses));
+    throw std::invalid_argument("Controller: " + std::to_string(bus.bus_count()) +
+                                " buses; supported up to " + std::to_string(kMaxBuses));
   }
   if (c.joints.size() != bus.joint_count()) {
     throw std::invalid_argument("Controller: " + std::to_string(c.joints.size()) +
-                                " joints but the bus layout has " + std::to_string(bus.joint_count()));
+                                " joints but the bus layout has " +
+                                std::to_string(bus.joint_count()));
   }
   if (!(c.period_s > 0)) throw std::invalid_argument("Controller: period_s must be > 0");
   for (std::size_t j = 0; j < c.joints.size(); ++j) {
@@ -77,8 +80,10 @@ Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gra
       tau_(n_, 0.0),
       motor_faults_(n_, 0) {
   if (config_.has_workspace) {
-    const double lo[3] = {config_.workspace_min_m[0], config_.workspace_min_m[1], config_.workspace_min_m[2]};
-    const double hi[3] = {config_.workspace_max_m[0], config_.workspace_max_m[1], config_.workspace_max_m[2]};
+    const double lo[3] = {config_.workspace_min_m[0], config_.workspace_min_m[1],
+                          config_.workspace_min_m[2]};
+    const double hi[3] = {config_.workspace_max_m[0], config_.workspace_max_m[1],
+                          config_.workspace_max_m[2]};
     workspace_ = std::make_unique<safety::WorkspaceBox>(lo, hi);
   }
   for (std::size_t j = 0; j < n_; ++j) {
@@ -89,7 +94,9 @@ Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gra
   }
 }
 
-void Controller::fault_rt(const safety::Event& e) { modes_.fault_rt(e, events_); }
+void Controller::fault_rt(const safety::Event& e) {
+  modes_.fault_rt(e, events_);
+}
 
 void Controller::reseed_from_measured_rt() {
   for (std::size_t j = 0; j < n_; ++j) {
@@ -109,7 +116,8 @@ void Controller::reseed_from_measured_rt() {
 
 void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
   std::fill(replied_.get(), replied_.get() + n_, false);
-  bus_->read_rt(replies_, std::span<bool>(replied_.get(), n_), std::span<bool>(enable_acked_.get(), n_));
+  bus_->read_rt(replies_, std::span<bool>(replied_.get(), n_),
+                std::span<bool>(enable_acked_.get(), n_));
   bool all_seen = true;
   for (std::size_t j = 0; j < n_; ++j) {
     if (replied_[j]) {
@@ -144,8 +152,7 @@ void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
       }
       return;
     }
-    case Startup::Running:
-      break;
+    case Startup::Running: break;
   }
 
   safety::Event e;
@@ -178,11 +185,12 @@ void Controller::apply_commands_rt(int64_t now_ns) {
     // reset_fault needs the measured state inside every hard limit and no motor fault now.
     // Latched motor faults (COMMAND_TIMEOUT after a fault's damping, ...) are cleared by the
     // reset itself, so only the measured state and fresh replies count here.
-    bool inside = startup_ == Startup::Running &&
-                  hard_.inside_rt(q_.data(), qd_.data(), temperature_.data());
+    bool inside =
+        startup_ == Startup::Running && hard_.inside_rt(q_.data(), qd_.data(), temperature_.data());
     for (std::size_t j = 0; j < n_ && inside; ++j) inside = replied_[j];
     const safety::Mode before = modes_.mode();
-    const bool starting = request_.verb == safety::Verb::StartSession || request_.verb == safety::Verb::Resume;
+    const bool starting =
+        request_.verb == safety::Verb::StartSession || request_.verb == safety::Verb::Resume;
     const safety::CommandResult r =
         starting && startup_ != Startup::Running
             ? safety::CommandResult::RefusedMode  // motors not enabled yet
@@ -219,11 +227,13 @@ void Controller::apply_targets_rt(int64_t now_ns) {
       wanted[j] = incoming_.follow[j] != 0 ? incoming_.q_target_rad[j] : action_target_[j];
     }
     if (soft_.clamp_rt(wanted.data(), mode, events_) >= 0) {
-      std::copy(wanted.begin(), wanted.begin() + static_cast<std::ptrdiff_t>(n_), action_target_.begin());
+      std::copy(wanted.begin(), wanted.begin() + static_cast<std::ptrdiff_t>(n_),
+                action_target_.begin());
       action_seq_applied_ = incoming_.action_seq;
     }
   }
-  if (startup_ == Startup::Running) modes_.action_age_rt(action_watchdog_.check_rt(now_ns), events_);
+  if (startup_ == Startup::Running)
+    modes_.action_age_rt(action_watchdog_.check_rt(now_ns), events_);
 }
 
 void Controller::choose_limiter_target_rt() {
@@ -294,7 +304,8 @@ void Controller::compute_torques_rt() {
   } else {
     gravity_->gravity_rt(q_.data(), tau_g_.data());
     double ee[3];
-    if (workspace_ && gravity_->ee_position_rt(ee) && !workspace_->contains_rt(ee, config_.workspace_fault_margin_m)) {
+    if (workspace_ && gravity_->ee_position_rt(ee) &&
+        !workspace_->contains_rt(ee, config_.workspace_fault_margin_m)) {
       safety::Event e;
       e.code = safety::FaultCode::Workspace;
       e.measured = ee[0];
@@ -311,7 +322,8 @@ void Controller::compute_torques_rt() {
   }
   torque_.clamp_rt(tau_.data(), mode, events_);
   for (std::size_t j = 0; j < n_; ++j) {
-    commands_[j] = hw::JointCommand{lim_out_.new_position[j], lim_out_.new_velocity[j], 0.0, 0.0, tau_[j]};
+    commands_[j] =
+        hw::JointCommand{lim_out_.new_position[j], lim_out_.new_velocity[j], 0.0, 0.0, tau_[j]};
   }
 }
 

@@ -29,14 +29,19 @@ bool count(RefusalCounts& c, Refusal why, const std::string& detail) {
 ActionGate::ActionGate(msg::Layout layout, msg::AuthKey key)
     : layout_(std::move(layout)), key_(std::move(key)) {}
 
-bool ActionGate::refuse(Refusal why, const std::string& detail) { return count(refusals_, why, detail); }
+bool ActionGate::refuse(Refusal why, const std::string& detail) {
+  return count(refusals_, why, detail);
+}
 
-bool ActionGate::accept(const void* data, std::size_t size, int64_t running_session, action_t& out) {
+bool ActionGate::accept(const void* data, std::size_t size, int64_t running_session,
+                        action_t& out) {
   if (msg::Verdict v = msg::decode_and_validate(data, size, layout_, out); !v) {
     return refuse(Refusal::Malformed, v.reason());
   }
-  if (!msg::verify(out, key_)) return refuse(Refusal::BadAuth, "action_t seq " + std::to_string(out.seq));
-  if (running_session == 0) return refuse(Refusal::NoSession, "action_t for session " + std::to_string(out.session_id));
+  if (!msg::verify(out, key_))
+    return refuse(Refusal::BadAuth, "action_t seq " + std::to_string(out.seq));
+  if (running_session == 0)
+    return refuse(Refusal::NoSession, "action_t for session " + std::to_string(out.session_id));
   if (out.session_id != running_session) {
     return refuse(Refusal::WrongSession, "action_t session " + std::to_string(out.session_id) +
                                              ", running " + std::to_string(running_session));
@@ -56,13 +61,16 @@ bool ActionGate::accept(const void* data, std::size_t size, int64_t running_sess
 CommandGate::CommandGate(msg::Layout layout, msg::AuthKey key)
     : layout_(std::move(layout)), key_(std::move(key)) {}
 
-bool CommandGate::refuse(Refusal why, const std::string& detail) { return count(refusals_, why, detail); }
+bool CommandGate::refuse(Refusal why, const std::string& detail) {
+  return count(refusals_, why, detail);
+}
 
 bool CommandGate::accept(const void* data, std::size_t size, command_t& out) {
   if (msg::Verdict v = msg::decode_and_validate(data, size, layout_, out); !v) {
     return refuse(Refusal::Malformed, v.reason());
   }
-  if (!msg::verify(out, key_)) return refuse(Refusal::BadAuth, "command_t seq " + std::to_string(out.seq));
+  if (!msg::verify(out, key_))
+    return refuse(Refusal::BadAuth, "command_t seq " + std::to_string(out.seq));
   if (out.session_id == 0) {
     if (out.seq <= operator_last_seq_) {
       return refuse(Refusal::Replayed, "command_t seq " + std::to_string(out.seq) + " <= last " +
@@ -72,8 +80,9 @@ bool CommandGate::accept(const void* data, std::size_t size, command_t& out) {
     return true;
   }
   if (out.session_id < session_) {
-    return refuse(Refusal::WrongSession, "command_t for old session " + std::to_string(out.session_id) +
-                                             " (newest " + std::to_string(session_) + ")");
+    return refuse(Refusal::WrongSession, "command_t for old session " +
+                                             std::to_string(out.session_id) + " (newest " +
+                                             std::to_string(session_) + ")");
   }
   if (out.session_id > session_) {
     session_ = out.session_id;

@@ -8,12 +8,13 @@ namespace mtrf::rt {
 JointBus::JointBus(const hw::Layout& layout, std::vector<hw::Bus*> buses)
     : layout_(&layout), buses_(std::move(buses)), counters_(layout.buses.size()) {
   if (buses_.size() != layout.buses.size()) {
-    throw std::invalid_argument("JointBus: " + std::to_string(buses_.size()) + " buses for a layout of " +
-                                std::to_string(layout.buses.size()));
+    throw std::invalid_argument("JointBus: " + std::to_string(buses_.size()) +
+                                " buses for a layout of " + std::to_string(layout.buses.size()));
   }
   joint_of_node_.assign(layout.buses.size() * 128, -1);
   for (std::size_t b = 0; b < layout.buses.size(); ++b) {
-    if (buses_[b] == nullptr) throw std::invalid_argument("JointBus: bus " + layout.buses[b].spec.name + " is null");
+    if (buses_[b] == nullptr)
+      throw std::invalid_argument("JointBus: bus " + layout.buses[b].spec.name + " is null");
     decoders_.emplace_back(layout, b);
     for (uint16_t j : layout.buses[b].joints) {
       joint_of_node_[b * 128 + layout.joints[j].node_id] = static_cast<int16_t>(j);
@@ -39,7 +40,8 @@ void JointBus::read_rt(std::span<hw::JointReply> replies, std::span<bool> replie
         }
         ++c.acks;
         const int16_t j = joint_of_node_[b * 128 + (node & 0x7F)];
-        if (j >= 0 && verb == hw::protocol::Verb::kEnable && status == hw::protocol::AckStatus::kOk) {
+        if (j >= 0 && verb == hw::protocol::Verb::kEnable &&
+            status == hw::protocol::AckStatus::kOk) {
           enabled_ack[static_cast<std::size_t>(j)] = true;
         }
         continue;

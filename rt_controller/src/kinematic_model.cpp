@@ -1,12 +1,12 @@
 #include "mtrf/rt_controller/kinematic_model.hpp"
 
-#include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
 #include <stdexcept>
+
+#include <Eigen/Dense>
 
 namespace mtrf::rt {
 
@@ -16,7 +16,9 @@ void install_mujoco_handlers() {
     mju_user_error = [](const char* message) {
       throw std::runtime_error(std::string("MuJoCo error: ") + message);
     };
-    mju_user_warning = [](const char* message) { std::fprintf(stderr, "MuJoCo warning: %s\n", message); };
+    mju_user_warning = [](const char* message) {
+      std::fprintf(stderr, "MuJoCo warning: %s\n", message);
+    };
   });
 }
 
@@ -29,7 +31,8 @@ MjcfModel::MjcfModel(const std::string& mjcf_path, const robot::Description& d) 
     const int id = mj_name2id(model_, mjOBJ_JOINT, j.name.c_str());
     if (id < 0 || model_->jnt_type[id] != mjJNT_HINGE) {
       mj_deleteModel(model_);
-      throw std::runtime_error(mjcf_path + ": no hinge joint '" + j.name + "' (robot " + d.source_path + ")");
+      throw std::runtime_error(mjcf_path + ": no hinge joint '" + j.name + "' (robot " +
+                               d.source_path + ")");
     }
     qpos_adr_.push_back(model_->jnt_qposadr[id]);
     dof_adr_.push_back(model_->jnt_dofadr[id]);
@@ -37,11 +40,14 @@ MjcfModel::MjcfModel(const std::string& mjcf_path, const robot::Description& d) 
   ee_site_ = mj_name2id(model_, mjOBJ_SITE, d.ee_site.c_str());
   if (ee_site_ < 0) {
     mj_deleteModel(model_);
-    throw std::runtime_error(mjcf_path + ": no site '" + d.ee_site + "' (ee_site of " + d.source_path + ")");
+    throw std::runtime_error(mjcf_path + ": no site '" + d.ee_site + "' (ee_site of " +
+                             d.source_path + ")");
   }
 }
 
-MjcfModel::~MjcfModel() { mj_deleteModel(model_); }
+MjcfModel::~MjcfModel() {
+  mj_deleteModel(model_);
+}
 
 Kinematics::Kinematics(const MjcfModel& model, const robot::Description& d, IkSettings settings)
     : model_(&model), data_(mj_makeData(model.model())), settings_(settings) {
@@ -53,7 +59,9 @@ Kinematics::Kinematics(const MjcfModel& model, const robot::Description& d, IkSe
   }
 }
 
-Kinematics::~Kinematics() { mj_deleteData(data_); }
+Kinematics::~Kinematics() {
+  mj_deleteData(data_);
+}
 
 void Kinematics::set_q(const double* q_rad) {
   for (std::size_t j = 0; j < model_->n_joints(); ++j) data_->qpos[model_->qpos_adr(j)] = q_rad[j];
@@ -74,19 +82,22 @@ IkResult Kinematics::solve(const Pose& target, double* q_rad) {
   const mjModel* m = model_->model();
   const int s = model_->ee_site();
   const auto n_arm = static_cast<Eigen::Index>(arm_.size());
-  std::vector<mjtNum> jacp(static_cast<std::size_t>(3 * m->nv)), jacr(static_cast<std::size_t>(3 * m->nv));
+  std::vector<mjtNum> jacp(static_cast<std::size_t>(3 * m->nv)),
+      jacr(static_cast<std::size_t>(3 * m->nv));
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n_arm);
   IkResult r;
   for (r.iterations = 0; r.iterations <= settings_.max_iterations; ++r.iterations) {
     set_q(q_rad);
     // Error: position p* - p and rotation vector of q* q^-1, both in the world frame.
     Eigen::Matrix<double, 6, 1> e;
-    for (int i = 0; i < 3; ++i) e(i) = target.pos_m[static_cast<std::size_t>(i)] - data_->site_xpos[3 * s + i];
+    for (int i = 0; i < 3; ++i)
+      e(i) = target.pos_m[static_cast<std::size_t>(i)] - data_->site_xpos[3 * s + i];
     mjtNum quat[4], inverse[4], delta[4], rotvec[3];
     mju_mat2Quat(quat, data_->site_xmat + 9 * s);
     mju_negQuat(inverse, quat);
     mju_mulQuat(delta, target.quat_wxyz.data(), inverse);
-    if (delta[0] < 0) for (double& c : delta) c = -c;  // the short way round
+    if (delta[0] < 0)
+      for (double& c : delta) c = -c;  // the short way round
     mju_quat2Vel(rotvec, delta, 1.0);
     for (int i = 0; i < 3; ++i) e(3 + i) = rotvec[i];
     r.position_error_m = e.head<3>().norm();
@@ -107,7 +118,8 @@ IkResult Kinematics::solve(const Pose& target, double* q_rad) {
     }
     // Damped least squares: dq = J^T (J J^T + lambda^2 I)^-1 e.
     const double l2 = settings_.damping * settings_.damping;
-    const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + l2 * Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::Matrix<double, 6, 6> A =
+        J * J.transpose() + l2 * Eigen::Matrix<double, 6, 6>::Identity();
     const Eigen::VectorXd dq = J.transpose() * A.ldlt().solve(e);
     const double largest = dq.cwiseAbs().maxCoeff();
     const double scale = largest > settings_.max_step_rad ? settings_.max_step_rad / largest : 1.0;
@@ -121,11 +133,15 @@ IkResult Kinematics::solve(const Pose& target, double* q_rad) {
 }
 
 MujocoGravity::MujocoGravity(const MjcfModel& model)
-    : model_(&model), data_(mj_makeData(model.model())), bias_(static_cast<std::size_t>(model.model()->nv)) {
+    : model_(&model),
+      data_(mj_makeData(model.model())),
+      bias_(static_cast<std::size_t>(model.model()->nv)) {
   for (int i = 0; i < model.model()->nv; ++i) data_->qvel[i] = 0;
 }
 
-MujocoGravity::~MujocoGravity() { mj_deleteData(data_); }
+MujocoGravity::~MujocoGravity() {
+  mj_deleteData(data_);
+}
 
 void MujocoGravity::gravity_rt(const double* q_rad, double* tau_Nm) noexcept {
   const mjModel* m = model_->model();
@@ -134,7 +150,8 @@ void MujocoGravity::gravity_rt(const double* q_rad, double* tau_Nm) noexcept {
   mj_comPos(m, data_);
   // qvel = 0, qacc = 0 (flg_acc = 0): the bias force is gravity alone.
   mj_rne(m, data_, 0, bias_.data());
-  for (std::size_t j = 0; j < model_->n_joints(); ++j) tau_Nm[j] = bias_[static_cast<std::size_t>(model_->dof_adr(j))];
+  for (std::size_t j = 0; j < model_->n_joints(); ++j)
+    tau_Nm[j] = bias_[static_cast<std::size_t>(model_->dof_adr(j))];
 }
 
 }  // namespace mtrf::rt

@@ -4,13 +4,13 @@
 //   rt_controller --robot FILE --bus socketcan --auth-key /etc/mtrf/key --require-rt   (robot)
 //   rt_controller --robot FILE --bus shm --lockstep --no-auth                         (sim)
 
-#include <CLI/CLI.hpp>
-
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <memory>
 #include <string>
+
+#include <CLI/CLI.hpp>
 
 #include "mtrf/hw/open_bus.hpp"
 #include "mtrf/hw/shm_bus.hpp"
@@ -25,7 +25,9 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int /*signal*/) { g_stop.store(true); }
+extern "C" void on_signal(int /*signal*/) {
+  g_stop.store(true);
+}
 
 int run(int argc, char** argv) {
   CLI::App app{"rt_controller: hard real-time joint controller (1 kHz PD, limiter, safety)"};
@@ -45,7 +47,8 @@ int run(int argc, char** argv) {
   app.add_option("--auth-key", key_path, "HMAC key file (mode 0600) for ACTION and COMMAND");
   app.add_flag("--no-auth", no_auth, "accept unauthenticated ACTION/COMMAND (sim and tests only)");
   app.add_flag("--require-rt", require_rt, "exit if SCHED_FIFO/mlockall/affinity cannot be set");
-  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority of the RT thread")->check(CLI::Range(1, 99));
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority of the RT thread")
+      ->check(CLI::Range(1, 99));
   app.add_option("--rt-cpu", rt_cpu, "CPU to pin the RT thread to (-1: any)");
   app.add_option("--max-cycles", max_cycles, "stop after this many control cycles (tests)");
   CLI11_PARSE(app, argc, argv);
@@ -58,7 +61,8 @@ int run(int argc, char** argv) {
   }
   if (check_only) return 0;
   if (no_auth == !key_path.empty()) {
-    std::fprintf(stderr, "rt_controller: choose --auth-key FILE or, for sim and tests, --no-auth\n");
+    std::fprintf(stderr,
+                 "rt_controller: choose --auth-key FILE or, for sim and tests, --no-auth\n");
     return 2;
   }
   if (lockstep && bus_kind != "shm") {
@@ -90,7 +94,8 @@ int run(int argc, char** argv) {
   mtrf::rt::MujocoGravity gravity(model);
   mtrf::rt::JointBus joint_bus(layout, bus_ptrs);
   auto channels = std::make_unique<mtrf::rt::ControllerChannels>();
-  mtrf::rt::Controller controller(mtrf::rt::make_controller_config(d), joint_bus, gravity, *channels);
+  mtrf::rt::Controller controller(mtrf::rt::make_controller_config(d), joint_bus, gravity,
+                                  *channels);
   mtrf::rt::CommsConfig comms_config;
   comms_config.lcm_url = lcm_url;
   comms_config.key = no_auth ? mtrf::msg::AuthKey::disabled() : mtrf::msg::AuthKey::load(key_path);
@@ -113,8 +118,9 @@ int run(int argc, char** argv) {
   // Soft stop (protocol §8): every motor to DISABLED (zero torque) before the process exits.
   joint_bus.broadcast_rt(mtrf::hw::protocol::Verb::kDisable);
   for (std::size_t b = 0; b < joint_bus.bus_count(); ++b) joint_bus.bus(b).flush_rt();
-  std::fprintf(stderr, "rt_controller: %s; stopped after %lld cycles in mode %s\n", r.message.c_str(),
-               static_cast<long long>(r.cycles), mtrf::safety::to_string(controller.mode()));
+  std::fprintf(stderr, "rt_controller: %s; stopped after %lld cycles in mode %s\n",
+               r.message.c_str(), static_cast<long long>(r.cycles),
+               mtrf::safety::to_string(controller.mode()));
   return r.exit_code;
 }
 

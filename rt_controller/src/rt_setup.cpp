@@ -1,17 +1,18 @@
 #include "mtrf/rt_controller/rt_setup.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
-
-#include <cerrno>
-#include <cstring>
 #include <system_error>
 
 namespace mtrf::rt {
 namespace {
 
-std::string reason(int err) { return std::generic_category().message(err); }
+std::string reason(int err) {
+  return std::generic_category().message(err);
+}
 
 // Touches `bytes` of stack so later cycles never page-fault on it (with mlockall it stays).
 [[gnu::noinline]] void prefault_stack(std::size_t bytes) {
@@ -70,7 +71,8 @@ RtReport apply_rt_setup(const RtSetup& setup) {
     r.scheduler_ok = true;
   } else {
     r.problems.push_back("SCHED_FIFO priority " + std::to_string(setup.priority) + " refused (" +
-                         reason(err) + "): needs CAP_SYS_NICE or an rtprio limit (docs/operations.md)");
+                         reason(err) +
+                         "): needs CAP_SYS_NICE or an rtprio limit (docs/operations.md)");
   }
   return r;
 }

@@ -1,17 +1,21 @@
 #include "mtrf/rt_controller/run_loop.hpp"
 
-#include "mtrf/rt_controller/deadline_clock.hpp"
-
 #include <chrono>
 #include <cstdio>
 #include <thread>
 
+#include "mtrf/rt_controller/deadline_clock.hpp"
+
 namespace mtrf::rt {
 namespace {
 
-int64_t monotonic_ns() { return monotonic_now_ns(); }
+int64_t monotonic_ns() {
+  return monotonic_now_ns();
+}
 
-float us(int64_t ns) { return static_cast<float>(static_cast<double>(ns) / 1000.0); }
+float us(int64_t ns) {
+  return static_cast<float>(static_cast<double>(ns) / 1000.0);
+}
 
 }  // namespace
 
@@ -37,8 +41,9 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
     DeadlineClock clock(period_ns);
     int64_t previous_wake = clock.next_deadline_ns() - period_ns;
     int64_t lateness = 0;
-    while (!stop.load(std::memory_order_relaxed) &&
-           (options.max_cycles < 0 || cycles.load(std::memory_order_relaxed) < options.max_cycles)) {
+    while (
+        !stop.load(std::memory_order_relaxed) &&
+        (options.max_cycles < 0 || cycles.load(std::memory_order_relaxed) < options.max_cycles)) {
       const DeadlineClock::Tick tick = clock.wait_rt();
       controller.step_rt(tick.wake_ns, lateness);
       const int64_t end = monotonic_ns();
@@ -102,7 +107,8 @@ LoopResult run_lockstep(const robot::Description& d, Controller& controller, Com
     ++result.cycles;
     // The sim answers this cycle's commands; its replies are the next cycle's input.
     for (std::size_t b = 0; b < bus.bus_count(); ++b) {
-      const hw::WaitResult w = bus.bus(b).wait_rt(std::chrono::milliseconds(options.reply_timeout_ms));
+      const hw::WaitResult w =
+          bus.bus(b).wait_rt(std::chrono::milliseconds(options.reply_timeout_ms));
       if (w == hw::WaitResult::kPeerLost) ++lost_peer_waits;
     }
     const auto t1 = std::chrono::steady_clock::now();

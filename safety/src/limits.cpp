@@ -35,10 +35,11 @@ void check_limits(const std::vector<JointLimits>& limits) {
     require(std::isfinite(l.position_min_rad) && std::isfinite(l.position_max_rad) &&
                 l.position_min_rad < l.position_max_rad,
             j, "position range must be finite with min < max");
-    require(l.soft_margin_rad >= 0 &&
-                2 * l.soft_margin_rad < l.position_max_rad - l.position_min_rad,
-            j, "soft margin must be >= 0 and less than half the range");
-    require(l.velocity_rad_s > 0 && std::isfinite(l.velocity_rad_s), j, "velocity limit must be > 0");
+    require(
+        l.soft_margin_rad >= 0 && 2 * l.soft_margin_rad < l.position_max_rad - l.position_min_rad,
+        j, "soft margin must be >= 0 and less than half the range");
+    require(l.velocity_rad_s > 0 && std::isfinite(l.velocity_rad_s), j,
+            "velocity limit must be > 0");
     require(l.torque_Nm > 0 && std::isfinite(l.torque_Nm), j, "torque limit must be > 0");
     require(l.torque_rate_Nm_s > 0 && std::isfinite(l.torque_rate_Nm_s), j,
             "torque rate limit must be > 0");
@@ -105,8 +106,8 @@ bool HardLimitMonitor::check_rt(const double* q_rad, const double* qd_rad_s,
       ok = false;
     } else if (const double step_max = l.velocity_rad_s * dt_s_ * rules_.encoder_spike_factor;
                have_previous_ && !(std::abs(q - q_previous_[j]) <= step_max)) {
-      fault = joint_event(FaultCode::EncoderSpike, j, q - q_previous_[j], step_max,
-                          Reaction::Fault, Mode::Fault, true);
+      fault = joint_event(FaultCode::EncoderSpike, j, q - q_previous_[j], step_max, Reaction::Fault,
+                          Mode::Fault, true);
       ok = false;
     }
   }
@@ -147,12 +148,13 @@ void TorqueLimiter::clamp_rt(double* tau_Nm, Mode mode, EventList& events) {
     double tau = std::clamp(wanted, -l.torque_Nm, l.torque_Nm);
     const bool clamped = tau != wanted || !std::isfinite(tau_Nm[j]);
     const double step_max = l.torque_rate_Nm_s * dt_s_;
-    const double limited = std::clamp(tau, tau_previous_[j] - step_max, tau_previous_[j] + step_max);
+    const double limited =
+        std::clamp(tau, tau_previous_[j] - step_max, tau_previous_[j] + step_max);
     const bool rate_clamped = limited != tau;
     tau = limited;
     if (clamped != (clamped_[j] != 0)) {
-      events.push_rt(joint_event(FaultCode::TorqueClamp, j, tau_Nm[j], l.torque_Nm,
-                                 Reaction::Clamp, mode, clamped));
+      events.push_rt(joint_event(FaultCode::TorqueClamp, j, tau_Nm[j], l.torque_Nm, Reaction::Clamp,
+                                 mode, clamped));
       clamped_[j] = clamped ? 1 : 0;
     }
     if (rate_clamped != (rate_clamped_[j] != 0)) {
@@ -168,7 +170,8 @@ void TorqueLimiter::clamp_rt(double* tau_Nm, Mode mode, EventList& events) {
 WorkspaceBox::WorkspaceBox(const double (&min_m)[3], const double (&max_m)[3]) {
   for (int i = 0; i < 3; ++i) {
     if (!(std::isfinite(min_m[i]) && std::isfinite(max_m[i]) && min_m[i] < max_m[i])) {
-      throw std::invalid_argument("WorkspaceBox: axis " + std::to_string(i) + " needs finite min < max");
+      throw std::invalid_argument("WorkspaceBox: axis " + std::to_string(i) +
+                                  " needs finite min < max");
     }
     min_m_[i] = min_m[i];
     max_m_[i] = max_m[i];

@@ -34,7 +34,8 @@ CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, bool state_
     case Verb::StartSession:
       if (mode_ != Mode::Idle && mode_ != Mode::SafeIdle) return CommandResult::RefusedMode;
       if (session_id <= last_session_id_) return CommandResult::RefusedSession;
-      if (mode_ == Mode::SafeIdle) transition_rt(Mode::Idle, FaultCode::None, Reaction::None, events);
+      if (mode_ == Mode::SafeIdle)
+        transition_rt(Mode::Idle, FaultCode::None, Reaction::None, events);
       session_id_ = session_id;
       last_session_id_ = session_id;
       transition_rt(Mode::Running, FaultCode::None, Reaction::None, events);
@@ -69,9 +70,7 @@ CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, bool state_
       return CommandResult::Accepted;
     }
 
-    case Verb::Shutdown:
-      shutdown_requested_ = true;
-      return CommandResult::Accepted;
+    case Verb::Shutdown: shutdown_requested_ = true; return CommandResult::Accepted;
   }
   return CommandResult::RefusedUnknownVerb;
 }

@@ -67,7 +67,8 @@ DeadlineMonitor::DeadlineMonitor(int64_t period_ns, int max_consecutive, int max
       max_consecutive_(max_consecutive),
       max_single_periods_(max_single_periods) {
   if (period_ns <= 0 || max_consecutive <= 0 || max_single_periods <= 0) {
-    throw std::invalid_argument("DeadlineMonitor: period, max_consecutive and max_single_periods must be > 0");
+    throw std::invalid_argument(
+        "DeadlineMonitor: period, max_consecutive and max_single_periods must be > 0");
   }
 }
 

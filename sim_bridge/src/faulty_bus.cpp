@@ -11,7 +11,9 @@ bool FaultyBus::lose_rt() {
 }
 
 void FaultyBus::maybe_corrupt_rt(hw::Frame& f) {
-  if (faults_.corrupt_probability <= 0 || f.can.len == 0 || unit_(rng_) >= faults_.corrupt_probability) return;
+  if (faults_.corrupt_probability <= 0 || f.can.len == 0 ||
+      unit_(rng_) >= faults_.corrupt_probability)
+    return;
   const auto bit = std::uniform_int_distribution<unsigned>(0, 8U * f.can.len - 1)(rng_);
   f.can.data[bit / 8] ^= static_cast<uint8_t>(1U << (bit % 8));
   ++corrupted_;

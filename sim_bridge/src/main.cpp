@@ -8,10 +8,6 @@
 // Lockstep: waits for each cycle's commands (deterministic; the controller sets the pace).
 // Realtime: paced by the wall clock; missing commands are simply missing.
 
-#include <CLI/CLI.hpp>
-#include <lcm/lcm-cpp.hpp>
-#include <time.h>
-
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -19,6 +15,10 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <time.h>
+
+#include <CLI/CLI.hpp>
+#include <lcm/lcm-cpp.hpp>
 
 #include "mtrf/hw/open_bus.hpp"
 #include "mtrf/msg/channels.hpp"
@@ -33,7 +33,9 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int /*signal*/) { g_stop.store(true); }
+extern "C" void on_signal(int /*signal*/) {
+  g_stop.store(true);
+}
 
 int64_t wall_utime() {
   return std::chrono::duration_cast<std::chrono::microseconds>(
@@ -45,7 +47,8 @@ mtrf::sim::FirmwareConfig firmware_config(const mtrf::robot::Description& d) {
   mtrf::sim::FirmwareConfig c;
   c.command_timeout_s = d.watchdogs.motor_timeout_ms / 1000.0;
   for (const auto& j : d.joints) {
-    c.motors.push_back(mtrf::sim::MotorModel::for_joint(j.limits.torque_Nm, j.limits.temperature_max_C));
+    c.motors.push_back(
+        mtrf::sim::MotorModel::for_joint(j.limits.torque_Nm, j.limits.temperature_max_C));
   }
   return c;
 }
@@ -58,7 +61,8 @@ struct SimCommandReceiver {
   int64_t refused = 0;
   void on_message(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
     mtrf::sim_command_t c;
-    mtrf::msg::Verdict v = mtrf::msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout, c);
+    mtrf::msg::Verdict v = mtrf::msg::decode_and_validate(
+        rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout, c);
     const std::string why = v ? commands->apply(c, sim->time_s()) : v.reason();
     if (!why.empty()) {
       ++refused;
@@ -75,11 +79,16 @@ int run(int argc, char** argv) {
   double mocap_noise_m = 0.0;
   int64_t max_cycles = -1;
   int command_timeout_ms = 1000;
-  app.add_option("--robot", robot_path, "robot description YAML")->required()->check(CLI::ExistingFile);
-  app.add_option("--scene", scene_path, "MJCF scene (models/scenes/*.xml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--robot", robot_path, "robot description YAML")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--scene", scene_path, "MJCF scene (models/scenes/*.xml)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_flag("--lockstep", lockstep, "wait for each cycle's commands (deterministic)");
   app.add_option("--seed", seed, "seed of the mocap noise");
-  app.add_option("--mocap-noise-m", mocap_noise_m, "std of Gaussian noise on the mocap position [m]");
+  app.add_option("--mocap-noise-m", mocap_noise_m,
+                 "std of Gaussian noise on the mocap position [m]");
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
   app.add_option("--max-cycles", max_cycles, "stop after this many control periods");
   app.add_option("--command-timeout-ms", command_timeout_ms,
@@ -93,8 +102,10 @@ int run(int argc, char** argv) {
   std::vector<mtrf::hw::Bus*> bus_ptrs;
   std::vector<mtrf::sim::FaultyBus*> faulty_ptrs;
   for (const auto& b : layout.buses) {
-    buses.push_back(mtrf::hw::open_bus(b.spec, mtrf::hw::Backend::kShm, d.id, mtrf::hw::ShmRole::kSim));
-    faulty.push_back(std::make_unique<mtrf::sim::FaultyBus>(*buses.back(), seed + static_cast<uint32_t>(faulty.size())));
+    buses.push_back(
+        mtrf::hw::open_bus(b.spec, mtrf::hw::Backend::kShm, d.id, mtrf::hw::ShmRole::kSim));
+    faulty.push_back(std::make_unique<mtrf::sim::FaultyBus>(
+        *buses.back(), seed + static_cast<uint32_t>(faulty.size())));
     bus_ptrs.push_back(faulty.back().get());
     faulty_ptrs.push_back(faulty.back().get());
   }
@@ -106,7 +117,8 @@ int run(int argc, char** argv) {
   SimCommandReceiver receiver{&commands, &sim, mtrf::robot::to_message_layout(d)};
   receiver.layout.sim_nq = sim.model()->nq;
   receiver.layout.sim_nv = sim.model()->nv;
-  lcm.subscribe(mtrf::msg::channel(d.id, mtrf::msg::kChannelSimCommand), &SimCommandReceiver::on_message, &receiver)
+  lcm.subscribe(mtrf::msg::channel(d.id, mtrf::msg::kChannelSimCommand),
+                &SimCommandReceiver::on_message, &receiver)
       ->setQueueCapacity(64);
 
   std::signal(SIGINT, on_signal);
@@ -128,7 +140,9 @@ int run(int argc, char** argv) {
   while (!g_stop.load() && (max_cycles < 0 || cycle < max_cycles)) {
     if (lockstep) {
       for (auto* b : bus_ptrs) {
-        if (b->wait_rt(std::chrono::milliseconds(command_timeout_ms)) != mtrf::hw::WaitResult::kReady) ++missed;
+        if (b->wait_rt(std::chrono::milliseconds(command_timeout_ms)) !=
+            mtrf::hw::WaitResult::kReady)
+          ++missed;
       }
     } else {
       next.tv_nsec += static_cast<long>(period_s * 1e9);
@@ -148,23 +162,31 @@ int run(int argc, char** argv) {
     } else {
       sim.step(firmware, period_s);
     }
-    if (sim.has_nan()) throw std::runtime_error("physics diverged (NaN) at t = " + std::to_string(sim.time_s()) + " s");
+    if (sim.has_nan())
+      throw std::runtime_error("physics diverged (NaN) at t = " + std::to_string(sim.time_s()) +
+                               " s");
     firmware.reply_rt(sim.q(), sim.qd(), sim.tau(), false);
     ++cycle;
     if (has_object && cycle % mocap_every == 0 && !commands.mocap_dropout()) {
       sim.body_pose("object", object);
       mocap.utime = wall_utime();
       mocap.seq = cycle / mocap_every;
-      for (int i = 0; i < 3; ++i) mocap.pos[i] = object.pos_m[static_cast<std::size_t>(i)] + (mocap_noise_m > 0 ? noise(rng) : 0.0);
+      for (int i = 0; i < 3; ++i)
+        mocap.pos[i] =
+            object.pos_m[static_cast<std::size_t>(i)] + (mocap_noise_m > 0 ? noise(rng) : 0.0);
       for (int i = 0; i < 4; ++i) mocap.quat[i] = object.quat_wxyz[static_cast<std::size_t>(i)];
       mocap.valid = 1;
       lcm.publish(mocap_channel, &mocap);
     }
   }
-  std::fprintf(stderr, "sim_bridge: stopped after %lld periods (%.3f s simulated), %lld cycles without commands, %lld MuJoCo warnings, %lld faults injected, %lld set_state used (evaluation only), %lld sim commands refused\n",
+  std::fprintf(stderr,
+               "sim_bridge: stopped after %lld periods (%.3f s simulated), %lld cycles without "
+               "commands, %lld MuJoCo warnings, %lld faults injected, %lld set_state used "
+               "(evaluation only), %lld sim commands refused\n",
                static_cast<long long>(cycle), sim.time_s(), static_cast<long long>(missed),
                static_cast<long long>(mtrf::sim::mujoco_warning_count()),
-               static_cast<long long>(commands.faults_injected()), static_cast<long long>(commands.set_state_count()),
+               static_cast<long long>(commands.faults_injected()),
+               static_cast<long long>(commands.set_state_count()),
                static_cast<long long>(receiver.refused));
   return 0;
 }

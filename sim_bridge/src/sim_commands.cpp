@@ -54,9 +54,7 @@ std::string SimCommands::inject(const sim_command_t& c) {
       if (j >= 0) firmware_->set_encoder_offset(j, c.value);
       return error;
     }
-    case S::FAULT_MOCAP_DROPOUT:
-      mocap_dropout_ = true;
-      return "";
+    case S::FAULT_MOCAP_DROPOUT: mocap_dropout_ = true; return "";
     case S::FAULT_ESTOP:
       // The e-stop chain cuts motor power: every drive reports UNDER_VOLTAGE (latched) and goes
       // limp; the controller sees the fault bits in the next replies.
@@ -71,8 +69,7 @@ std::string SimCommands::inject(const sim_command_t& c) {
       sim_->data()->qvel[dof] = c.value;  // +x: away from the robot's base, toward the far wall
       return "";
     }
-    default:
-      return "fault " + std::to_string(c.fault) + " cannot be injected";
+    default: return "fault " + std::to_string(c.fault) + " cannot be injected";
   }
 }
 
@@ -88,11 +85,13 @@ void SimCommands::clear(int8_t fault, const std::string& target) {
   };
   if (all || fault == S::FAULT_FRAME_DROP) bus_fault([](BusFaults& f) { f.drop_probability = 0; });
   if (all || fault == S::FAULT_FRAME_DELAY) bus_fault([](BusFaults& f) { f.delay_s = 0; });
-  if (all || fault == S::FAULT_FRAME_CORRUPT) bus_fault([](BusFaults& f) { f.corrupt_probability = 0; });
+  if (all || fault == S::FAULT_FRAME_CORRUPT)
+    bus_fault([](BusFaults& f) { f.corrupt_probability = 0; });
   if (all || fault == S::FAULT_BUS_OFF) bus_fault([](BusFaults& f) { f.bus_off = false; });
   if (all || fault == S::FAULT_ENCODER_SPIKE) {
     for (std::size_t j = 0; j < layout_->joint_count(); ++j) {
-      if (target.empty() || layout_->joints[j].name == target) firmware_->set_encoder_offset(static_cast<int>(j), 0.0);
+      if (target.empty() || layout_->joints[j].name == target)
+        firmware_->set_encoder_offset(static_cast<int>(j), 0.0);
     }
   }
   if (all || fault == S::FAULT_MOCAP_DROPOUT) mocap_dropout_ = false;
@@ -109,27 +108,20 @@ std::string SimCommands::apply(const sim_command_t& c, double now_s) {
       if (c.duration_s > 0) timed_.push_back({c.fault, c.target, now_s + c.duration_s});
       return "";
     }
-    case S::VERB_CLEAR_FAULT:
-      clear(c.fault, c.target);
-      return "";
-    case S::VERB_PAUSE:
-      paused_ = true;
-      return "";
-    case S::VERB_RESUME:
-      paused_ = false;
-      return "";
+    case S::VERB_CLEAR_FAULT: clear(c.fault, c.target); return "";
+    case S::VERB_PAUSE: paused_ = true; return "";
+    case S::VERB_RESUME: paused_ = false; return "";
     case S::VERB_SET_STATE:
       if (c.n_qpos != sim_->model()->nq || c.n_qvel != sim_->model()->nv) {
-        return "set_state needs nq = " + std::to_string(sim_->model()->nq) + " and nv = " +
-               std::to_string(sim_->model()->nv);
+        return "set_state needs nq = " + std::to_string(sim_->model()->nq) +
+               " and nv = " + std::to_string(sim_->model()->nv);
       }
       std::copy(c.qpos.begin(), c.qpos.end(), sim_->data()->qpos);
       std::copy(c.qvel.begin(), c.qvel.end(), sim_->data()->qvel);
       mj_forward(sim_->model(), sim_->data());
       ++set_state_count_;  // evaluation only: every use is counted and reported
       return "";
-    default:
-      return "unknown verb " + std::to_string(c.verb);
+    default: return "unknown verb " + std::to_string(c.verb);
   }
 }
 

@@ -24,7 +24,9 @@ void install_mujoco_handlers() {
   });
 }
 
-int64_t mujoco_warning_count() { return g_warnings.load(); }
+int64_t mujoco_warning_count() {
+  return g_warnings.load();
+}
 
 Simulation::Simulation(const std::string& scene_path, const robot::Description& d) {
   install_mujoco_handlers();
@@ -38,8 +40,8 @@ Simulation::Simulation(const std::string& scene_path, const robot::Description& 
     if (jid < 0 || aid < 0 || model_->actuator_trnid[2 * aid] != jid) {
       mj_deleteData(data_);
       mj_deleteModel(model_);
-      throw std::runtime_error(scene_path + ": needs a joint and a motor actuator named '" + j.name +
-                               "' driving it (robot " + d.source_path + ")");
+      throw std::runtime_error(scene_path + ": needs a joint and a motor actuator named '" +
+                               j.name + "' driving it (robot " + d.source_path + ")");
     }
     qpos_adr_.push_back(model_->jnt_qposadr[jid]);
     dof_adr_.push_back(model_->jnt_dofadr[jid]);

@@ -16,10 +16,10 @@ VirtualFirmware::VirtualFirmware(const hw::Layout& layout, std::vector<hw::Bus*>
     : layout_(&layout), buses_(std::move(buses)), config_(std::move(config)) {
   const std::size_t n = layout.joint_count();
   if (buses_.size() != layout.buses.size() || config_.motors.size() != n) {
-    throw std::invalid_argument("VirtualFirmware: " + std::to_string(buses_.size()) + " buses and " +
-                                std::to_string(config_.motors.size()) + " motors for a layout of " +
-                                std::to_string(layout.buses.size()) + " buses and " +
-                                std::to_string(n) + " joints");
+    throw std::invalid_argument("VirtualFirmware: " + std::to_string(buses_.size()) +
+                                " buses and " + std::to_string(config_.motors.size()) +
+                                " motors for a layout of " + std::to_string(layout.buses.size()) +
+                                " buses and " + std::to_string(n) + " joints");
   }
   commands_.resize(n);
   replies_.resize(n);
@@ -119,14 +119,16 @@ void VirtualFirmware::torques_rt(const double* q_rad, const double* qd_rad_s, do
   for (std::size_t j = 0; j < commands_.size(); ++j) {
     tau_Nm[j] = 0.0;
     if (enabled_[j] == 0) continue;
-    if (temperature_[j] > config_.motors[j].temperature_limit_C) faults_[j] |= fault::kOverTemperature;
+    if (temperature_[j] > config_.motors[j].temperature_limit_C)
+      faults_[j] |= fault::kOverTemperature;
     if (have_command_[j] != 0 && timed_out(j, now_s)) faults_[j] |= fault::kCommandTimeout;
     if ((faults_[j] & fault::kLatchedMask) != 0 || have_command_[j] == 0) continue;
     const hw::JointCommand& c = commands_[j];
     const double q = q_rad[j] - zero_offset_rad_[j];
     const double tau = c.kp_Nm_per_rad * (c.position_rad - q) +
                        c.kd_Nm_s_per_rad * (c.velocity_rad_s - qd_rad_s[j]) + c.torque_ff_Nm;
-    const double limit = std::min(config_.motors[j].torque_limit_Nm, layout_->scale[j].torque_max_Nm);
+    const double limit =
+        std::min(config_.motors[j].torque_limit_Nm, layout_->scale[j].torque_max_Nm);
     tau_Nm[j] = std::clamp(tau, -limit, limit);
     if (tau_Nm[j] != tau) saturated_[j] = fault::kCommandSaturated;
   }

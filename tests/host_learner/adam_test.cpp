@@ -1,8 +1,8 @@
+#include "mtrf/sac/adam.hpp"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
-
-#include "mtrf/sac/adam.hpp"
 
 namespace mtrf::sac {
 namespace {

@@ -1,3 +1,5 @@
+#include "mtrf/sac/checkpoint.hpp"
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -5,7 +7,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "mtrf/sac/checkpoint.hpp"
 #include "mtrf/sac/crc32.hpp"
 #include "mtrf/sac/sac_agent.hpp"
 #include "mtrf/sac/threads.hpp"

@@ -1,8 +1,8 @@
+#include "mtrf/sac/crc32.hpp"
+
 #include <cstring>
 
 #include <gtest/gtest.h>
-
-#include "mtrf/sac/crc32.hpp"
 
 namespace mtrf::sac {
 namespace {

@@ -1,9 +1,9 @@
+#include "mtrf/sac/heap_tuning.hpp"
+
 #include <sys/resource.h>
 
 #include <Eigen/Core>
 #include <gtest/gtest.h>
-
-#include "mtrf/sac/heap_tuning.hpp"
 
 namespace mtrf::sac {
 namespace {

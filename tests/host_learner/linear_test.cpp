@@ -1,7 +1,8 @@
+#include "mtrf/sac/linear.hpp"
+
 #include <gtest/gtest.h>
 
 #include "grad_check.hpp"
-#include "mtrf/sac/linear.hpp"
 #include "mtrf/sac/rng.hpp"
 
 namespace mtrf::sac {

@@ -1,10 +1,11 @@
+#include "mtrf/sac/mlp.hpp"
+
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "grad_check.hpp"
-#include "mtrf/sac/mlp.hpp"
 
 namespace mtrf::sac {
 namespace {

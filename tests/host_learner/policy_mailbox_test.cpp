@@ -1,11 +1,11 @@
+#include "mtrf/sac/policy_mailbox.hpp"
+
 #include <atomic>
 #include <cmath>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
-
-#include "mtrf/sac/policy_mailbox.hpp"
 
 namespace mtrf::sac {
 namespace {

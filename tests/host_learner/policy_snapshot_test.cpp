@@ -1,10 +1,11 @@
+#include "mtrf/sac/policy_snapshot.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "mtrf/sac/policy_snapshot.hpp"
 #include "mtrf/sac/sac_agent.hpp"
 #include "mtrf/sac/threads.hpp"
 

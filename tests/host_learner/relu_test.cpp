@@ -1,7 +1,8 @@
+#include "mtrf/sac/relu.hpp"
+
 #include <gtest/gtest.h>
 
 #include "grad_check.hpp"
-#include "mtrf/sac/relu.hpp"
 
 namespace mtrf::sac {
 namespace {

@@ -1,3 +1,5 @@
+#include "mtrf/sac/replay_buffer.hpp"
+
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -10,7 +12,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "mtrf/sac/replay_buffer.hpp"
 #include "temp_path.hpp"
 
 namespace mtrf::sac {

@@ -1,9 +1,9 @@
+#include "mtrf/sac/rng.hpp"
+
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
-
-#include "mtrf/sac/rng.hpp"
 
 namespace mtrf::sac {
 namespace {

@@ -1,9 +1,10 @@
+#include "mtrf/sac/sac_agent.hpp"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "grad_check.hpp"
-#include "mtrf/sac/sac_agent.hpp"
 #include "mtrf/sac/threads.hpp"
 
 namespace mtrf::sac {

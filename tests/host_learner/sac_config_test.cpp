@@ -1,11 +1,11 @@
+#include "mtrf/sac/sac_config.hpp"
+
 #include <fstream>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
-
-#include "mtrf/sac/sac_config.hpp"
 
 namespace mtrf::sac {
 namespace {

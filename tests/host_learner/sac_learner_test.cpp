@@ -1,10 +1,11 @@
+#include "mtrf/sac/sac_learner.hpp"
+
 #include <array>
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "mtrf/sac/sac_learner.hpp"
 #include "mtrf/sac/threads.hpp"
 #include "temp_path.hpp"
 

@@ -1,3 +1,5 @@
+#include "mtrf/sac/squashed_gaussian.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -5,7 +7,6 @@
 
 #include "grad_check.hpp"
 #include "mtrf/sac/rng.hpp"
-#include "mtrf/sac/squashed_gaussian.hpp"
 
 namespace mtrf::sac {
 namespace {

@@ -1,8 +1,8 @@
+#include "mtrf/sac/threads.hpp"
+
 #include <stdexcept>
 
 #include <gtest/gtest.h>
-
-#include "mtrf/sac/threads.hpp"
 
 namespace mtrf::sac {
 namespace {

@@ -2,15 +2,15 @@
 // Test helper: the host side of a sim-in-the-loop test, over real UDP multicast (LCM): reads
 // controller_status_t and observation_t, sends commands, actions and sim commands.
 
-#include <lcm/lcm-cpp.hpp>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <unistd.h>
 #include <vector>
+
+#include <lcm/lcm-cpp.hpp>
 
 #include "mtrf/msg/channels.hpp"
 #include "mtrf/msg/receive.hpp"
@@ -26,13 +26,17 @@ constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
 
 class Host {
  public:
-  explicit Host(const robot::Description& d) : d_(d), layout_(robot::to_message_layout(d)), lcm_(kUrl) {
+  explicit Host(const robot::Description& d)
+      : d_(d), layout_(robot::to_message_layout(d)), lcm_(kUrl) {
     lcm_.subscribe(msg::channel(d.id, msg::kChannelControllerStatus), &Host::on_status, this);
     lcm_.subscribe(msg::channel(d.id, msg::kChannelObservation), &Host::on_obs, this);
-    lcm_.subscribe(msg::channel(d.id, msg::kChannelSafetyEvent), &Host::on_event, this)->setQueueCapacity(1000);
+    lcm_.subscribe(msg::channel(d.id, msg::kChannelSafetyEvent), &Host::on_event, this)
+        ->setQueueCapacity(1000);
   }
   bool good() { return lcm_.good(); }
-  void spin(std::chrono::milliseconds for_at_most) { lcm_.handleTimeout(static_cast<int>(for_at_most.count())); }
+  void spin(std::chrono::milliseconds for_at_most) {
+    lcm_.handleTimeout(static_cast<int>(for_at_most.count()));
+  }
   // Spins until pred() or the wall-clock deadline; true if pred() held.
   template <class Pred>
   bool spin_until(Pred pred, std::chrono::milliseconds timeout) {
@@ -78,17 +82,21 @@ class Host {
  private:
   void on_status(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     controller_status_t s;
-    if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, s)) status = s;
+    if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, s))
+      status = s;
   }
   void on_event(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     safety_event_t e;
-    if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, e)) {
-      events.push_back(e.detail + " (" + std::to_string(e.mode_before) + "->" + std::to_string(e.mode_after) + ")");
+    if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_,
+                                 e)) {
+      events.push_back(e.detail + " (" + std::to_string(e.mode_before) + "->" +
+                       std::to_string(e.mode_after) + ")");
     }
   }
   void on_obs(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     observation_t o;
-    if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, o)) {
+    if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_,
+                                 o)) {
       obs = o;
       ++obs_count;
     }
@@ -102,7 +110,9 @@ class Host {
 };
 
 inline std::string log_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("mtrf_" + name + "_" + std::to_string(getpid()) + ".log")).string();
+  return (std::filesystem::temp_directory_path() /
+          ("mtrf_" + name + "_" + std::to_string(getpid()) + ".log"))
+      .string();
 }
 
 }  // namespace mtrf::testing

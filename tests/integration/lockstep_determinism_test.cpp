@@ -6,10 +6,10 @@
 // Known limit: the object pose reaches the controller over UDP (MOCAP), asynchronously to the
 // lockstep cycles, so observation_t's object fields are not part of the comparison.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdlib>
+
+#include <gtest/gtest.h>
 
 #include "host_fixture.hpp"
 #include "mtrf/robot_description/loader.hpp"
@@ -21,22 +21,31 @@ namespace {
 using namespace std::chrono_literals;
 using C = controller_status_t;
 
-std::vector<std::vector<double>> run_once(const robot::Description& d, const std::string& root, int steps) {
+std::vector<std::vector<double>> run_once(const robot::Description& d, const std::string& root,
+                                          int steps) {
   testing::Host host(d);
-  testing::Process sim({MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene", root + "/models/scenes/valve.xml",
-                        "--lockstep", "--seed", "7", "--lcm-url", testing::kUrl},
-                       testing::log_path("det_sim"));
-  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", d.source_path, "--bus", "shm", "--lockstep", "--no-auth",
-                         "--lcm-url", testing::kUrl},
+  testing::Process sim(
+      {MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene", root + "/models/scenes/valve.xml",
+       "--lockstep", "--seed", "7", "--lcm-url", testing::kUrl},
+      testing::log_path("det_sim"));
+  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", d.source_path, "--bus", "shm", "--lockstep",
+                         "--no-auth", "--lcm-url", testing::kUrl},
                         testing::log_path("det_ctrl"));
   std::vector<std::vector<double>> trajectory;
-  if (!host.spin_until([&] { return host.status && host.status->mode == C::MODE_IDLE; }, 30s)) return trajectory;
+  if (!host.spin_until([&] { return host.status && host.status->mode == C::MODE_IDLE; }, 30s))
+    return trajectory;
   host.command(command_t::VERB_START_SESSION, 1);
-  if (!host.spin_until([&] { return host.status && host.status->mode == C::MODE_RUNNING; }, 10s)) return trajectory;
+  if (!host.spin_until([&] { return host.status && host.status->mode == C::MODE_RUNNING; }, 10s))
+    return trajectory;
   const std::vector<int> hand = d.hand_joints();
   int64_t answered = -1;
   for (int k = 0; k < steps; ++k) {
-    if (!host.spin_until([&] { return host.obs && host.obs->step > answered && host.obs->mode == C::MODE_RUNNING; }, 10s)) break;
+    if (!host.spin_until(
+            [&] {
+              return host.obs && host.obs->step > answered && host.obs->mode == C::MODE_RUNNING;
+            },
+            10s))
+      break;
     const observation_t obs = *host.obs;
     answered = obs.step;
     std::vector<double> sample(obs.q.begin(), obs.q.end());
@@ -44,7 +53,8 @@ std::vector<std::vector<double>> run_once(const robot::Description& d, const std
     trajectory.push_back(sample);
     std::vector<double> targets(hand.size());
     for (std::size_t h = 0; h < hand.size(); ++h) {
-      targets[h] = obs.q[static_cast<std::size_t>(hand[h])] + 0.05 * std::sin(0.7 * static_cast<double>(k) + static_cast<double>(h));
+      targets[h] = obs.q[static_cast<std::size_t>(hand[h])] +
+                   0.05 * std::sin(0.7 * static_cast<double>(k) + static_cast<double>(h));
     }
     host.act(obs, targets, 1);
   }
@@ -67,7 +77,8 @@ TEST(LockstepDeterminism, SameSeedAndActionsGiveBitIdenticalJointTrajectories) {
   }
   // And the robot did move: the comparison is not of two resting trajectories.
   double moved = 0;
-  for (std::size_t i = 0; i < a[0].size() / 2; ++i) moved = std::max(moved, std::abs(a.back()[i] - a[0][i]));
+  for (std::size_t i = 0; i < a[0].size() / 2; ++i)
+    moved = std::max(moved, std::abs(a.back()[i] - a[0][i]));
   EXPECT_GT(moved, 0.01);
 }
 

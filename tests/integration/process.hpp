@@ -2,18 +2,16 @@
 // Test helper: a child process started with posix_spawn, stopped with a real signal, reaped on
 // destruction (SIGKILL if still running). stderr goes to a file for the failure message.
 
+#include <chrono>
+#include <fcntl.h>
+#include <fstream>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <fcntl.h>
-
-#include <chrono>
-#include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
 extern char** environ;

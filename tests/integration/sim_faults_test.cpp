@@ -7,10 +7,10 @@
 // "within N cycles" here has a resolution of 10 cycles; the exact per-cycle deadlines are
 // asserted by tests/rt_controller/controller_test.cpp.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdlib>
+
+#include <gtest/gtest.h>
 
 #include "host_fixture.hpp"
 #include "mtrf/robot_description/loader.hpp"
@@ -33,12 +33,13 @@ class SimFaults : public ::testing::Test {
     d = robot::load_description(root + "/config/robots/dhand_sawyer.yaml");
     host = std::make_unique<Host>(d);
     sim = std::make_unique<testing::Process>(
-        std::vector<std::string>{MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene", root + "/models/scenes/valve.xml",
-                                 "--lockstep", "--lcm-url", kUrl},
+        std::vector<std::string>{MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene",
+                                 root + "/models/scenes/valve.xml", "--lockstep", "--lcm-url",
+                                 kUrl},
         log_path("faults_sim"));
     ctrl = std::make_unique<testing::Process>(
-        std::vector<std::string>{MTRF_RT_CONTROLLER, "--robot", d.source_path, "--bus", "shm", "--lockstep", "--no-auth",
-                                 "--lcm-url", kUrl},
+        std::vector<std::string>{MTRF_RT_CONTROLLER, "--robot", d.source_path, "--bus", "shm",
+                                 "--lockstep", "--no-auth", "--lcm-url", kUrl},
         log_path("faults_ctrl"));
     ASSERT_TRUE(wait_mode(C::MODE_IDLE, 30s)) << ctrl->log();
   }
@@ -47,7 +48,8 @@ class SimFaults : public ::testing::Test {
   }
   // Injects `fault` and returns the controller cycles from the last status before it to the first
   // status showing FAULT (or -1 if none within 10 s).
-  int64_t cycles_to_fault(int8_t fault, const std::string& target, double value, double duration_s) {
+  int64_t cycles_to_fault(int8_t fault, const std::string& target, double value,
+                          double duration_s) {
     host->spin(30ms);
     const int64_t before = host->status->cycles;
     host->sim(S::VERB_INJECT_FAULT, fault, target, value, duration_s);
@@ -71,21 +73,30 @@ class SimFaults : public ::testing::Test {
       for (std::size_t j = 0; j < d.joints.size(); ++j) {
         const auto& l = d.joints[j].limits;
         const double q = host->obs->q[j], qd = host->obs->qd[j];
-        if (q < l.position_min_rad || q > l.position_max_rad || std::abs(qd) > 1.5 * l.velocity_rad_s) {
-          outside += d.joints[j].name + " q=" + std::to_string(q) + " qd=" + std::to_string(qd) + "; ";
+        if (q < l.position_min_rad || q > l.position_max_rad ||
+            std::abs(qd) > 1.5 * l.velocity_rad_s) {
+          outside +=
+              d.joints[j].name + " q=" + std::to_string(q) + " qd=" + std::to_string(qd) + "; ";
         }
       }
     }
-    ASSERT_TRUE(wait_mode(C::MODE_IDLE, 10s))
-        << "events: " << [&] { std::string all; for (const auto& e : host->events) all += e + "; "; return all; }()
-        << "\noutside: " << outside << " not back to IDLE after reset_fault: mode " << int{host->status->mode} << ", fault bits "
-        << host->status->fault_bits << ", worst reply joint " << host->status->worst_reply_joint << "\n"
-        << ctrl->log() << sim->log();
+    ASSERT_TRUE(wait_mode(C::MODE_IDLE, 10s)) << "events: " <<
+        [&] {
+          std::string all;
+          for (const auto& e : host->events) all += e + "; ";
+          return all;
+        }() << "\noutside: " << outside << " not back to IDLE after reset_fault: mode "
+                                              << int{host->status->mode} << ", fault bits "
+                                              << host->status->fault_bits << ", worst reply joint "
+                                              << host->status->worst_reply_joint << "\n"
+                                              << ctrl->log() << sim->log();
     EXPECT_EQ(host->status->fault_bits, 0);
     RecordProperty("reset_retries", reset_retries);
   }
   int reset_retries = 0;
-  bool fault_bit(int16_t code) const { return (host->status->fault_bits & (int64_t{1} << code)) != 0; }
+  bool fault_bit(int16_t code) const {
+    return (host->status->fault_bits & (int64_t{1} << code)) != 0;
+  }
 
   const std::string root = MTRF_SOURCE_DIR;
   robot::Description d;

@@ -4,9 +4,6 @@
 // through scripts/netns-run). It checks the behaviours DESIGN.md §4 and §6 promise a host, with
 // deadlines, and that a killed sim_bridge faults the controller.
 
-#include <gtest/gtest.h>
-#include <lcm/lcm-cpp.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -14,11 +11,14 @@
 #include <optional>
 #include <string>
 
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include "host_fixture.hpp"
 #include "mtrf/msg/channels.hpp"
 #include "mtrf/msg/receive.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
-#include "host_fixture.hpp"
 #include "process.hpp"
 
 namespace mtrf {
@@ -30,27 +30,30 @@ using testing::kUrl;
 using testing::log_path;
 
 TEST(SimInTheLoop, LockstepHomesFollowsActionsHoldsAndFaultsWhenTheSimDies) {
-  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
+  if (std::getenv("MTRF_IN_NETNS") == nullptr)
+    GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
   const std::string root = MTRF_SOURCE_DIR;
   const std::string robot = root + "/config/robots/dhand_sawyer.yaml";
   const robot::Description d = robot::load_description(robot);
   Host host(d);
   ASSERT_TRUE(host.good());
 
-  testing::Process sim({MTRF_SIM_BRIDGE, "--robot", robot, "--scene", root + "/models/scenes/valve.xml",
-                        "--lockstep", "--lcm-url", kUrl},
+  testing::Process sim({MTRF_SIM_BRIDGE, "--robot", robot, "--scene",
+                        root + "/models/scenes/valve.xml", "--lockstep", "--lcm-url", kUrl},
                        log_path("sim"));
-  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--lockstep", "--no-auth",
-                         "--lcm-url", kUrl},
+  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--lockstep",
+                         "--no-auth", "--lcm-url", kUrl},
                         log_path("ctrl"));
   ASSERT_TRUE(sim.started() && ctrl.started());
 
   // Homing: INIT -> IDLE (status at 100 Hz of virtual time).
-  ASSERT_TRUE(host.spin_until([&] { return host.status && host.status->mode == controller_status_t::MODE_IDLE; }, 30s))
+  ASSERT_TRUE(host.spin_until(
+      [&] { return host.status && host.status->mode == controller_status_t::MODE_IDLE; }, 30s))
       << ctrl.log();
 
   host.command(command_t::VERB_START_SESSION, 1);
-  ASSERT_TRUE(host.spin_until([&] { return host.status && host.status->mode == controller_status_t::MODE_RUNNING; }, 10s))
+  ASSERT_TRUE(host.spin_until(
+      [&] { return host.status && host.status->mode == controller_status_t::MODE_RUNNING; }, 10s))
       << ctrl.log();
 
   // 30 policy steps (3 s of sim time), each answered: ff_j1 (hand joint 1) to home + 0.3 rad.
@@ -62,8 +65,14 @@ TEST(SimInTheLoop, LockstepHomesFollowsActionsHoldsAndFaultsWhenTheSimDies) {
   }
   int64_t answered = -1;
   for (int k = 0; k < 30; ++k) {
-    ASSERT_TRUE(host.spin_until([&] { return host.obs && host.obs->step > answered && host.obs->mode == controller_status_t::MODE_RUNNING; }, 10s))
-        << "no observation for step " << k << "\n" << ctrl.log();
+    ASSERT_TRUE(host.spin_until(
+        [&] {
+          return host.obs && host.obs->step > answered &&
+                 host.obs->mode == controller_status_t::MODE_RUNNING;
+        },
+        10s))
+        << "no observation for step " << k << "\n"
+        << ctrl.log();
     answered = host.obs->step;
     host.act(*host.obs, targets, 1);
   }
@@ -83,13 +92,16 @@ TEST(SimInTheLoop, LockstepHomesFollowsActionsHoldsAndFaultsWhenTheSimDies) {
 
   // The host goes silent: HOLD after 200 ms of sim time = the 2nd unanswered policy step.
   const int64_t silent_from = host.obs->step;
-  ASSERT_TRUE(host.spin_until([&] { return host.obs && host.obs->mode == controller_status_t::MODE_HOLD; }, 20s))
+  ASSERT_TRUE(host.spin_until(
+      [&] { return host.obs && host.obs->mode == controller_status_t::MODE_HOLD; }, 20s))
       << ctrl.log();
-  EXPECT_LE(host.obs->step - silent_from, 3) << "HOLD within 200 ms (+ one policy step) of sim time";
+  EXPECT_LE(host.obs->step - silent_from, 3)
+      << "HOLD within 200 ms (+ one policy step) of sim time";
 
   // sim_bridge killed: the controller stops getting replies and faults (5 missing cycles).
   sim.signal(SIGKILL);
-  ASSERT_TRUE(host.spin_until([&] { return host.status && host.status->mode == controller_status_t::MODE_FAULT; }, 10s))
+  ASSERT_TRUE(host.spin_until(
+      [&] { return host.status && host.status->mode == controller_status_t::MODE_FAULT; }, 10s))
       << ctrl.log();
   EXPECT_NE(host.status->fault_bits & (int64_t{1} << safety_event_t::CODE_REPLY_TIMEOUT), 0);
 

@@ -1,11 +1,11 @@
 #include "mtrf/msg/auth.hpp"
 
-#include <gtest/gtest.h>
-#include <sys/stat.h>
-
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sys/stat.h>
+
+#include <gtest/gtest.h>
 
 #include "message_factory.hpp"
 

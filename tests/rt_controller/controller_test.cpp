@@ -4,11 +4,11 @@
 
 #include "mtrf/rt_controller/controller.hpp"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include <gtest/gtest.h>
 
 #include "loopback_rig.hpp"
 #include "mtrf/rt_controller/kinematic_model.hpp"
@@ -37,7 +37,8 @@ TEST(Controller, StartsLimpEnablesHomesAndReachesIdle) {
   EXPECT_TRUE(rig.firmware->enabled(0));
   const auto home = rig.home();
   for (std::size_t j = 0; j < rig.n; ++j) {
-    EXPECT_NEAR(rig.q[j], home[j], rig.config.homed_tolerance_rad) << rig.description.joints[j].name;
+    EXPECT_NEAR(rig.q[j], home[j], rig.config.homed_tolerance_rad)
+        << rig.description.joints[j].name;
   }
 }
 
@@ -74,14 +75,15 @@ class RunningController : public ::testing::Test {
 TEST_F(RunningController, FollowsTheSessionsTargetsWithinLimits) {
   std::vector<double> target = rig.home();
   for (std::size_t j = 7; j < rig.n; ++j) target[j] += 0.2;  // every hand joint
-  target[3] -= 0.3;                                         // one arm joint
+  target[3] -= 0.3;                                          // one arm joint
   double max_v_ratio = 0;
   const auto cycles = 4000;
   for (int i = 0; i < cycles; ++i) {
     if (i % 100 == 0) rig.target(target, 1, seq++);
     rig.cycle();
     for (std::size_t j = 0; j < rig.n; ++j) {
-      max_v_ratio = std::max(max_v_ratio, std::abs(rig.qd[j]) / rig.config.joints[j].limits.velocity_rad_s);
+      max_v_ratio =
+          std::max(max_v_ratio, std::abs(rig.qd[j]) / rig.config.joints[j].limits.velocity_rad_s);
       ASSERT_LE(std::abs(rig.state().tau_command_Nm[j]), rig.config.joints[j].limits.torque_Nm);
     }
   }
@@ -195,15 +197,16 @@ TEST_F(RunningController, FaultsWhenAMotorReportsADriverFault) {
   EXPECT_EQ(rig.mode(), Mode::Fault);
   const auto events = rig.events();
   ASSERT_TRUE(has_event(events, FaultCode::MotorFault));
-  EXPECT_EQ(std::find_if(events.begin(), events.end(), [](const auto& e) {
-              return e.code == FaultCode::MotorFault;
-            })->joint, 15);
+  EXPECT_EQ(std::find_if(events.begin(), events.end(),
+                         [](const auto& e) { return e.code == FaultCode::MotorFault; })
+                ->joint,
+            15);
 }
 
 TEST_F(RunningController, FaultsInTheCycleAJointPassesItsHardLimit) {
   const auto& lim = rig.config.joints[2].limits;
   rig.q[2] = lim.position_max_rad + 0.01;  // e.g. pushed by a collision
-  rig.cycle();  // the plant reports it
+  rig.cycle();                             // the plant reports it
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Fault);
   EXPECT_TRUE(has_event(rig.events(), FaultCode::PositionHardLimit));
@@ -253,7 +256,9 @@ TEST_F(RunningController, ResetFaultReseedsFromTheMeasuredStateSoNothingJumps) {
   rig.run_for(0.5);
   ASSERT_EQ(rig.mode(), Mode::Fault);
   rig.command(Verb::ResetFault, 0);
-  ASSERT_GT(rig.run_until([&] { return rig.mode() == Mode::Idle && rig.firmware->enabled(4); }, 1.0), 0.0);
+  ASSERT_GT(
+      rig.run_until([&] { return rig.mode() == Mode::Idle && rig.firmware->enabled(4); }, 1.0),
+      0.0);
   rig.run_for(0.05);
   const auto s = rig.state();
   for (std::size_t j = 0; j < rig.n; ++j) {
@@ -271,7 +276,8 @@ TEST_F(RunningController, ResetFaultIsRefusedWhileOutsideLimits) {
   rig.command(Verb::ResetFault, 0);
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Fault);
-  EXPECT_EQ(rig.state().last_command_result, static_cast<int64_t>(safety::CommandResult::RefusedOutsideLimits));
+  EXPECT_EQ(rig.state().last_command_result,
+            static_cast<int64_t>(safety::CommandResult::RefusedOutsideLimits));
 }
 
 }  // namespace
@@ -282,7 +288,8 @@ namespace {
 
 TEST(ControllerWorkspace, FaultsWhenTheMeasuredEndEffectorLeavesTheBox) {
   LoopbackRig rig;
-  MjcfModel model(rig.description.resolve_path(rig.description.models.kinematics_mjcf), rig.description);
+  MjcfModel model(rig.description.resolve_path(rig.description.models.kinematics_mjcf),
+                  rig.description);
   MujocoGravity gravity(model), plant_gravity(model);
   rig.controller = std::make_unique<Controller>(rig.config, *rig.joint_bus, gravity, rig.channels);
   rig.plant_gravity = &plant_gravity;

@@ -1,8 +1,8 @@
 #include "mtrf/rt_controller/inbound.hpp"
 
-#include <gtest/gtest.h>
-
 #include <limits>
+
+#include <gtest/gtest.h>
 
 #include "mtrf/msg/messages.hpp"
 
@@ -140,7 +140,8 @@ TEST(CommandGate, RefusesUnknownVerbsAndBadTags) {
   msg::sign(bad, kKey);
   auto b = bytes_of(bad);
   EXPECT_FALSE(gate.accept(b.data(), b.size(), out));
-  EXPECT_NE(gate.refusals().last_reason.find("command_t.verb = 42: unknown verb"), std::string::npos);
+  EXPECT_NE(gate.refusals().last_reason.find("command_t.verb = 42: unknown verb"),
+            std::string::npos);
   command_t forged = signed_command(command_t::VERB_ESTOP, 0, 0);
   msg::sign(forged, msg::AuthKey::from_bytes(std::string(32, 'y')));
   b = bytes_of(forged);

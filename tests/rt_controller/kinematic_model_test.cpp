@@ -4,10 +4,10 @@
 
 #include "mtrf/rt_controller/kinematic_model.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "mtrf/robot_description/loader.hpp"
 
@@ -17,14 +17,16 @@ namespace {
 class KinematicModelTest : public ::testing::Test {
  protected:
   KinematicModelTest()
-      : d(robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/dhand_sawyer.yaml")),
+      : d(robot::load_description(std::string(MTRF_SOURCE_DIR) +
+                                  "/config/robots/dhand_sawyer.yaml")),
         model(d.resolve_path(d.models.kinematics_mjcf), d),
         kin(model, d) {
     for (const auto& j : d.joints) home.push_back(j.home_rad);
   }
   static double angle_between(const Pose& a, const Pose& b) {
     double dot = 0;
-    for (int i = 0; i < 4; ++i) dot += a.quat_wxyz[static_cast<std::size_t>(i)] * b.quat_wxyz[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 4; ++i)
+      dot += a.quat_wxyz[static_cast<std::size_t>(i)] * b.quat_wxyz[static_cast<std::size_t>(i)];
     return 2 * std::acos(std::min(1.0, std::abs(dot)));
   }
   static double distance(const Pose& a, const Pose& b) {
@@ -121,7 +123,8 @@ TEST_F(KinematicModelTest, RefusesAModelWithoutTheDescriptionsJoints) {
     MjcfModel m(d.resolve_path(d.models.kinematics_mjcf), other);
     FAIL() << "accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("no hinge joint 'no_such_joint'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no hinge joint 'no_such_joint'"), std::string::npos)
+        << e.what();
   }
 }
 

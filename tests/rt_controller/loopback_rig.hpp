@@ -18,7 +18,9 @@
 
 namespace mtrf::rt::testing {
 
-inline std::string robot_path() { return std::string(MTRF_SOURCE_DIR) + "/config/robots/dhand_sawyer.yaml"; }
+inline std::string robot_path() {
+  return std::string(MTRF_SOURCE_DIR) + "/config/robots/dhand_sawyer.yaml";
+}
 
 class LoopbackRig {
  public:
@@ -46,14 +48,15 @@ class LoopbackRig {
     controller = std::make_unique<Controller>(config, *joint_bus, gravity, channels);
     sim::FirmwareConfig fw;
     for (const auto& j : description.joints) {
-      fw.motors.push_back(sim::MotorModel::for_joint(j.limits.torque_Nm, j.limits.temperature_max_C));
+      fw.motors.push_back(
+          sim::MotorModel::for_joint(j.limits.torque_Nm, j.limits.temperature_max_C));
     }
     firmware = std::make_unique<sim::VirtualFirmware>(layout, sim_ends, fw);
     // Inertia matched to the joint's gains (closed-loop natural frequency 30 rad/s), light
     // viscous friction: a plant the description's gains are tuned for.
     for (std::size_t j = 0; j < n; ++j) {
       inertia[j] = description.joints[j].gains.kp_Nm_per_rad / (30.0 * 30.0);  // kg·m²
-      damping[j] = 0.05 * description.joints[j].gains.kd_Nm_s_per_rad;        // N·m·s/rad
+      damping[j] = 0.05 * description.joints[j].gains.kd_Nm_s_per_rad;         // N·m·s/rad
     }
   }
 
@@ -61,7 +64,9 @@ class LoopbackRig {
   void cycle(int64_t lateness_ns = 0) {
     const auto t0 = std::chrono::steady_clock::now();
     controller->step_rt(now_ns, lateness_ns);
-    last_step_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count();
+    last_step_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
+            .count();
     const double t = static_cast<double>(now_ns) * 1e-9;
     firmware->receive_rt(t);
     constexpr int kSubsteps = 4;
@@ -70,7 +75,10 @@ class LoopbackRig {
       firmware->torques_rt(q.data(), qd.data(), t + k * h, tau.data());
       if (plant_gravity != nullptr) plant_gravity->gravity_rt(q.data(), gravity_Nm.data());
       for (std::size_t j = 0; j < n; ++j) {
-        const double g = plant_gravity != nullptr && description.joints[j].kind == robot::JointKind::arm ? gravity_Nm[j] : 0.0;
+        const double g =
+            plant_gravity != nullptr && description.joints[j].kind == robot::JointKind::arm
+                ? gravity_Nm[j]
+                : 0.0;
         qd[j] += h * (tau[j] - g + external_Nm_per_joint(j) - damping[j] * qd[j]) / inertia[j];
         q[j] += h * qd[j];
       }
@@ -127,7 +135,9 @@ class LoopbackRig {
     return run_until([&] { return mode() == safety::Mode::Idle; }, 30.0) > 0;
   }
 
-  double external_Nm_per_joint(std::size_t j) const { return j < external_Nm.size() ? external_Nm[j] : 0.0; }
+  double external_Nm_per_joint(std::size_t j) const {
+    return j < external_Nm.size() ? external_Nm[j] : 0.0;
+  }
 
   robot::Description description;
   hw::Layout layout;
@@ -140,11 +150,11 @@ class LoopbackRig {
   std::unique_ptr<Controller> controller;
   std::unique_ptr<sim::VirtualFirmware> firmware;
   std::vector<double> q, qd, tau, inertia, damping;
-  std::vector<double> external_Nm;  // disturbance torques on the plant, per joint
+  std::vector<double> external_Nm;        // disturbance torques on the plant, per joint
   GravityModel* plant_gravity = nullptr;  // gravity the plant feels (arm joints), none by default
   std::vector<double> gravity_Nm = std::vector<double>(64, 0.0);
-  int64_t last_step_ns = 0;         // duration of the last controller step_rt()
-  bool replying = true;             // false: the motors go silent
+  int64_t last_step_ns = 0;  // duration of the last controller step_rt()
+  bool replying = true;      // false: the motors go silent
   int64_t now_ns = 1'000'000'000;
 };
 

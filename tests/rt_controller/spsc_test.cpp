@@ -1,11 +1,11 @@
 #include "mtrf/rt_controller/spsc.hpp"
 
-#include <gtest/gtest.h>
-
 #include <array>
 #include <atomic>
 #include <cstdint>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 namespace mtrf::rt {
 namespace {

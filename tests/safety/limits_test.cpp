@@ -1,11 +1,11 @@
 #include "mtrf/safety/limits.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace mtrf::safety {
 namespace {

@@ -131,7 +131,8 @@ TEST_F(ModeMachineTest, ShutdownIsRequestedWithoutChangingMode) {
 
 TEST_F(ModeMachineTest, UnknownVerbsAreRefused) {
   start(2);
-  EXPECT_EQ(m.command_rt(static_cast<Verb>(42), 2, true, events), CommandResult::RefusedUnknownVerb);
+  EXPECT_EQ(m.command_rt(static_cast<Verb>(42), 2, true, events),
+            CommandResult::RefusedUnknownVerb);
   EXPECT_EQ(m.mode(), Mode::Running);
 }
 

@@ -1,8 +1,8 @@
 #include "mtrf/safety/watchdogs.hpp"
 
-#include <gtest/gtest.h>
-
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace mtrf::safety {
 namespace {

@@ -7,8 +7,6 @@
 // T policy steps, metrics as JSON lines. No reset is ever used: the count is published and must
 // stay 0. The multi-task MTRF loop with its task graph (issue 7) builds on this.
 
-#include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +14,8 @@
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "mtrf/host/recenter_task.hpp"
 #include "mtrf/host/robot_env.hpp"
@@ -44,7 +44,8 @@ struct TrainOptions {
   uint64_t seed = 1;
   int64_t initial_random_steps = 1000;
   int64_t checkpoint_every = 1000;
-  int64_t replay_capacity = 200'000;  // transitions; fixed for a run folder (the file is sized once)
+  int64_t replay_capacity =
+      200'000;  // transitions; fixed for a run folder (the file is sized once)
 };
 
 int train(const TrainOptions& o) {
@@ -54,22 +55,25 @@ int train(const TrainOptions& o) {
   const std::string checkpoint = (fs::path(o.run_dir) / "recenter.agent").string();
   const std::string replay_path = (fs::path(o.run_dir) / "recenter.replay").string();
 
-  mtrf::sac::SacConfig config = o.sac_config.empty()
-                                    ? mtrf::sac::SacConfig::released_mtrf(RecenterTask::kObsDim, RecenterTask::kActDim)
-                                    : mtrf::sac::load_sac_config(o.sac_config, RecenterTask::kObsDim, RecenterTask::kActDim);
+  mtrf::sac::SacConfig config =
+      o.sac_config.empty()
+          ? mtrf::sac::SacConfig::released_mtrf(RecenterTask::kObsDim, RecenterTask::kActDim)
+          : mtrf::sac::load_sac_config(o.sac_config, RecenterTask::kObsDim, RecenterTask::kActDim);
   config.seed = o.seed;
   config.initial_random_steps = o.initial_random_steps;
   if (o.replay_capacity > 0) config.replay_capacity = o.replay_capacity;
   config.validate();
   mtrf::sac::SacLearner learner(
-      config, mtrf::sac::ReplayBuffer::open_file(replay_path, config.obs_dim, config.act_dim, config.replay_capacity));
+      config, mtrf::sac::ReplayBuffer::open_file(replay_path, config.obs_dim, config.act_dim,
+                                                 config.replay_capacity));
   const bool resumed = fs::exists(checkpoint);
   if (resumed) learner.load(checkpoint);
 
   mtrf::host::RobotEnvConfig env_config;
   env_config.robot_id = d.id;
   env_config.lcm_url = o.lcm_url;
-  env_config.key = o.no_auth ? mtrf::msg::AuthKey::disabled() : mtrf::msg::AuthKey::load(o.key_path);
+  env_config.key =
+      o.no_auth ? mtrf::msg::AuthKey::disabled() : mtrf::msg::AuthKey::load(o.key_path);
   mtrf::host::RobotEnv env(layout, env_config);
   RecenterTask task(layout, {});
   // Session ids must increase across restarts of the host: derive one from the wall clock.
@@ -83,7 +87,8 @@ int train(const TrainOptions& o) {
   mtrf::training_stats_t stats = mtrf::msg::make_training_stats({"recenter"});
   stats.session_id = session;
   const int phase = d.rates.task_phase_steps;
-  std::vector<float> f(RecenterTask::kObsDim), f_next(RecenterTask::kObsDim), a(RecenterTask::kActDim);
+  std::vector<float> f(RecenterTask::kObsDim), f_next(RecenterTask::kObsDim),
+      a(RecenterTask::kActDim);
   mtrf::observation_t obs = env.next_observation();
   task.features(obs, f);
   double phase_reward = 0, critic = 0, actor = 0;
@@ -113,7 +118,8 @@ int train(const TrainOptions& o) {
     f.swap(f_next);
 
     if (learner.env_steps() % phase == 0) {
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - phase_start).count();
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - phase_start).count();
       phase_start = std::chrono::steady_clock::now();
       stats.utime = wall_utime();
       ++stats.seq;
@@ -122,20 +128,27 @@ int train(const TrainOptions& o) {
       stats.attempts[0] += 1;
       stats.successes[0] += phase_success ? 1 : 0;
       stats.buffer_size[0] = learner.replay().size();
-      stats.critic_loss[0] = updates_in_phase > 0 ? static_cast<float>(critic / updates_in_phase) : NAN;
-      stats.actor_loss[0] = updates_in_phase > 0 ? static_cast<float>(actor / updates_in_phase) : NAN;
+      stats.critic_loss[0] =
+          updates_in_phase > 0 ? static_cast<float>(critic / updates_in_phase) : NAN;
+      stats.actor_loss[0] =
+          updates_in_phase > 0 ? static_cast<float>(actor / updates_in_phase) : NAN;
       stats.alpha[0] = learner.last_stats().alpha;
       env.lcm().publish(mtrf::msg::channel(d.id, mtrf::msg::kChannelTraining), &stats);
-      metrics << "{\"env_step\": " << stats.env_step << ", \"task\": \"recenter\", \"mean_reward\": "
-              << phase_reward / phase << ", \"success\": " << (phase_success ? "true" : "false")
-              << ", \"buffer\": " << stats.buffer_size[0] << ", \"steps_per_s\": " << stats.steps_per_s
-              << ", \"alpha\": " << stats.alpha[0] << ", \"resets_used\": 0, \"skipped_invalid\": " << skipped_invalid
+      metrics << "{\"env_step\": " << stats.env_step
+              << ", \"task\": \"recenter\", \"mean_reward\": " << phase_reward / phase
+              << ", \"success\": " << (phase_success ? "true" : "false")
+              << ", \"buffer\": " << stats.buffer_size[0]
+              << ", \"steps_per_s\": " << stats.steps_per_s << ", \"alpha\": " << stats.alpha[0]
+              << ", \"resets_used\": 0, \"skipped_invalid\": " << skipped_invalid
               << ", \"resumes\": " << env.resumes() << "}\n";
       metrics.flush();
-      std::fprintf(stderr, "host_learner: step %lld/%lld  reward %.3f  success %d/%lld  %.1f steps/s  buffer %lld\n",
-                   static_cast<long long>(stats.env_step), static_cast<long long>(o.steps), phase_reward / phase,
-                   static_cast<int>(stats.successes[0]), static_cast<long long>(stats.attempts[0]), stats.steps_per_s,
-                   static_cast<long long>(stats.buffer_size[0]));
+      std::fprintf(
+          stderr,
+          "host_learner: step %lld/%lld  reward %.3f  success %d/%lld  %.1f steps/s  buffer %lld\n",
+          static_cast<long long>(stats.env_step), static_cast<long long>(o.steps),
+          phase_reward / phase, static_cast<int>(stats.successes[0]),
+          static_cast<long long>(stats.attempts[0]), stats.steps_per_s,
+          static_cast<long long>(stats.buffer_size[0]));
       phase_reward = critic = actor = 0;
       updates_in_phase = 0;
       phase_success = false;
@@ -155,18 +168,25 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   TrainOptions o;
   CLI::App* t = app.add_subcommand("train", "reset-free SAC on the recenter task, sim or robot");
-  t->add_option("--robot", o.robot_path, "robot description YAML")->required()->check(CLI::ExistingFile);
-  t->add_option("--run-dir", o.run_dir, "run folder: replay, checkpoint, metrics.jsonl (resumed if present)")->required();
+  t->add_option("--robot", o.robot_path, "robot description YAML")
+      ->required()
+      ->check(CLI::ExistingFile);
+  t->add_option("--run-dir", o.run_dir,
+                "run folder: replay, checkpoint, metrics.jsonl (resumed if present)")
+      ->required();
   t->add_option("--steps", o.steps, "environment (policy) steps to train in total");
   t->add_option("--lcm-url", o.lcm_url, "LCM URL");
   t->add_option("--auth-key", o.key_path, "HMAC key file (mode 0600)");
   t->add_flag("--no-auth", o.no_auth, "send unauthenticated messages (sim only)");
   t->add_option("--session", o.session, "session id (default: from the wall clock, increasing)");
   t->add_option("--seed", o.seed, "seed of the learner");
-  t->add_option("--initial-random-steps", o.initial_random_steps, "uniform random actions before the policy acts");
+  t->add_option("--initial-random-steps", o.initial_random_steps,
+                "uniform random actions before the policy acts");
   t->add_option("--checkpoint-every", o.checkpoint_every, "steps between checkpoints");
-  t->add_option("--replay-capacity", o.replay_capacity, "replay buffer capacity (0: the SAC config's)");
-  t->add_option("--sac-config", o.sac_config, "SAC hyperparameters YAML (default: the released MTRF values)");
+  t->add_option("--replay-capacity", o.replay_capacity,
+                "replay buffer capacity (0: the SAC config's)");
+  t->add_option("--sac-config", o.sac_config,
+                "SAC hyperparameters YAML (default: the released MTRF values)");
   CLI11_PARSE(app, argc, argv);
   if (o.no_auth == !o.key_path.empty()) {
     std::fprintf(stderr, "host_learner: choose --auth-key FILE or, for sim, --no-auth\n");

@@ -31,10 +31,12 @@ void rotate(const double (&q)[4], const double w[3], double (&out)[4]) {
 RecenterTask::RecenterTask(const msg::Layout& layout, RecenterTaskConfig config)
     : layout_(layout), config_(config) {
   if (layout.n_joints != 23 || layout.n_hand_joints != 16) {
-    throw std::invalid_argument("RecenterTask: needs the 23-joint hand-arm robot (16 hand joints), got " +
-                                std::to_string(layout.n_joints) + " / " + std::to_string(layout.n_hand_joints));
+    throw std::invalid_argument(
+        "RecenterTask: needs the 23-joint hand-arm robot (16 hand joints), got " +
+        std::to_string(layout.n_joints) + " / " + std::to_string(layout.n_hand_joints));
   }
-  for (int j = layout.n_joints - layout.n_hand_joints; j < layout.n_joints; ++j) hand_joints_.push_back(j);
+  for (int j = layout.n_joints - layout.n_hand_joints; j < layout.n_joints; ++j)
+    hand_joints_.push_back(j);
 }
 
 void RecenterTask::features(const observation_t& obs, std::span<float> out) const {
@@ -56,10 +58,14 @@ action_t RecenterTask::action(const observation_t& obs, std::span<const float> a
   auto clip = [](float v) { return std::clamp(static_cast<double>(v), -1.0, 1.0); };
   action_t out = msg::make_action(layout_);
   for (std::size_t h = 0; h < hand_joints_.size(); ++h) {
-    out.hand_q_target[h] = obs.q[static_cast<std::size_t>(hand_joints_[h])] + config_.max_hand_delta_rad * clip(a[h]);
+    out.hand_q_target[h] =
+        obs.q[static_cast<std::size_t>(hand_joints_[h])] + config_.max_hand_delta_rad * clip(a[h]);
   }
-  for (int i = 0; i < 3; ++i) out.ee_pos_target[i] = obs.ee_pos[i] + config_.max_ee_delta_m * clip(a[16 + static_cast<std::size_t>(i)]);
-  const double w[3] = {config_.max_ee_rotation_rad * clip(a[19]), config_.max_ee_rotation_rad * clip(a[20]),
+  for (int i = 0; i < 3; ++i)
+    out.ee_pos_target[i] =
+        obs.ee_pos[i] + config_.max_ee_delta_m * clip(a[16 + static_cast<std::size_t>(i)]);
+  const double w[3] = {config_.max_ee_rotation_rad * clip(a[19]),
+                       config_.max_ee_rotation_rad * clip(a[20]),
                        config_.max_ee_rotation_rad * clip(a[21])};
   rotate(obs.ee_quat, w, out.ee_quat_target);
   return out;
@@ -75,8 +81,9 @@ double RecenterTask::reward(const observation_t& obs) const {
 }
 
 bool RecenterTask::success(const observation_t& obs) const {
-  return obs.object_valid != 0 && std::hypot(obs.object_pos[0] - config_.target_xy_m[0],
-                                             obs.object_pos[1] - config_.target_xy_m[1]) < config_.success_radius_m;
+  return obs.object_valid != 0 &&
+         std::hypot(obs.object_pos[0] - config_.target_xy_m[0],
+                    obs.object_pos[1] - config_.target_xy_m[1]) < config_.success_radius_m;
 }
 
 }  // namespace mtrf::host

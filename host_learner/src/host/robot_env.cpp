@@ -22,19 +22,23 @@ const char* mode_name(int8_t mode) {
 RobotEnv::RobotEnv(msg::Layout layout, RobotEnvConfig config)
     : layout_(std::move(layout)), config_(std::move(config)), lcm_(config_.lcm_url) {
   if (!lcm_.good()) throw RobotError("cannot open LCM on '" + config_.lcm_url + "'");
-  lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelControllerStatus), &RobotEnv::on_status, this);
-  auto* obs = lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelObservation), &RobotEnv::on_observation, this);
+  lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelControllerStatus),
+                 &RobotEnv::on_status, this);
+  auto* obs = lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelObservation),
+                             &RobotEnv::on_observation, this);
   obs->setQueueCapacity(4);
 }
 
 void RobotEnv::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   controller_status_t s;
-  if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, s)) status_ = s;
+  if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, s))
+    status_ = s;
 }
 
 void RobotEnv::on_observation(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   observation_t o;
-  if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, o)) latest_ = o;
+  if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, o))
+    latest_ = o;
 }
 
 template <class Pred>
@@ -42,9 +46,10 @@ void RobotEnv::spin_until(Pred pred, const char* waiting_for) {
   const auto until = std::chrono::steady_clock::now() + config_.timeout;
   while (!pred()) {
     if (std::chrono::steady_clock::now() > until) {
-      throw RobotError(std::string("no ") + waiting_for + " from robot '" + config_.robot_id + "' within " +
-                       std::to_string(config_.timeout.count()) + " ms" +
-                       (status_ ? std::string(" (controller mode ") + mode_name(status_->mode) + ")" : " (no CTRL_STATUS at all)"));
+      throw RobotError(std::string("no ") + waiting_for + " from robot '" + config_.robot_id +
+                       "' within " + std::to_string(config_.timeout.count()) + " ms" +
+                       (status_ ? std::string(" (controller mode ") + mode_name(status_->mode) + ")"
+                                : " (no CTRL_STATUS at all)"));
     }
     lcm_.handleTimeout(20);
   }
@@ -59,22 +64,31 @@ void RobotEnv::command(int8_t verb) {
 }
 
 void RobotEnv::start_session(int64_t session_id) {
-  spin_until([&] { return status_ && (status_->mode == controller_status_t::MODE_IDLE ||
-                                      status_->mode == controller_status_t::MODE_SAFE_IDLE ||
-                                      status_->mode == controller_status_t::MODE_FAULT); },
-             "ready controller (IDLE)");
+  spin_until(
+      [&] {
+        return status_ && (status_->mode == controller_status_t::MODE_IDLE ||
+                           status_->mode == controller_status_t::MODE_SAFE_IDLE ||
+                           status_->mode == controller_status_t::MODE_FAULT);
+      },
+      "ready controller (IDLE)");
   if (status_->mode == controller_status_t::MODE_FAULT) {
     throw RobotError("controller is in FAULT (fault bits " + std::to_string(status_->fault_bits) +
                      "): an operator must reset it");
   }
   session_ = session_id;
   command(command_t::VERB_START_SESSION);
-  spin_until([&] { return status_ && status_->mode == controller_status_t::MODE_RUNNING && status_->session_id == session_; },
-             "RUNNING status for the new session");
+  spin_until(
+      [&] {
+        return status_ && status_->mode == controller_status_t::MODE_RUNNING &&
+               status_->session_id == session_;
+      },
+      "RUNNING status for the new session");
 }
 
 const observation_t& RobotEnv::next_observation() {
-  spin_until([&] { return latest_ && latest_->step > last_step_ && latest_->session_id == session_; }, "observation");
+  spin_until(
+      [&] { return latest_ && latest_->step > last_step_ && latest_->session_id == session_; },
+      "observation");
   current_ = *latest_;
   last_step_ = current_.step;
   if (current_.mode == controller_status_t::MODE_FAULT) {
@@ -84,7 +98,8 @@ const observation_t& RobotEnv::next_observation() {
     command(command_t::VERB_RESUME);
     ++resumes_;
   }
-  if (current_.mode == controller_status_t::MODE_SAFE_IDLE) throw RobotError("session ended (SAFE_IDLE)");
+  if (current_.mode == controller_status_t::MODE_SAFE_IDLE)
+    throw RobotError("session ended (SAFE_IDLE)");
   return current_;
 }
 

@@ -25,7 +25,8 @@ hw::Layout to_hw_layout(const Description& d, const std::string& interface_overr
     n.node_id = static_cast<uint8_t>(j.node_id);
     n.scale = hw::protocol::scale_class_for(j.limits.torque_Nm, j.limits.velocity_rad_s);
     const hw::protocol::WireScale scale = hw::protocol::wire_scale(n.scale);
-    const double reach = std::max(std::abs(j.limits.position_min_rad), std::abs(j.limits.position_max_rad));
+    const double reach =
+        std::max(std::abs(j.limits.position_min_rad), std::abs(j.limits.position_max_rad));
     if (j.limits.torque_Nm > scale.torque_max_Nm || reach > scale.position_max_rad ||
         j.gains.kp_Nm_per_rad > scale.kp_max_Nm_per_rad ||
         j.gains.kd_Nm_s_per_rad > scale.kd_max_Nm_s_per_rad) {

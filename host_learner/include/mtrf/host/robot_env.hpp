@@ -4,13 +4,13 @@
 // It never assumes the robot is healthy: a step that comes back in HOLD is resumed, a FAULT or a
 // silent controller ends the run with a reason. Signs what it sends when given a key.
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <chrono>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
+
+#include <lcm/lcm-cpp.hpp>
 
 #include "mtrf/msg/auth.hpp"
 #include "mtrf/msg/layout.hpp"
@@ -26,7 +26,7 @@ class RobotError : public std::runtime_error {
 
 struct RobotEnvConfig {
   std::string robot_id = "dhand0";
-  std::string lcm_url;                 // "": LCM_DEFAULT_URL or LCM's default
+  std::string lcm_url;  // "": LCM_DEFAULT_URL or LCM's default
   msg::AuthKey key = msg::AuthKey::disabled();
   std::chrono::milliseconds timeout{10'000};  // longest wait for a status or an observation
 };
@@ -35,7 +35,8 @@ class RobotEnv {
  public:
   RobotEnv(msg::Layout layout, RobotEnvConfig config);
 
-  // Waits for the controller to be ready (IDLE or SAFE_IDLE), starts `session_id`, waits for RUNNING.
+  // Waits for the controller to be ready (IDLE or SAFE_IDLE), starts `session_id`, waits for
+  // RUNNING.
   void start_session(int64_t session_id);
   // The next observation after the last one returned (blocks up to the timeout).
   const observation_t& next_observation();

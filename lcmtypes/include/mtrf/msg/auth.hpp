@@ -6,12 +6,12 @@
 // (AuthKey::disabled(), config `auth: off`), never silently: a missing or unsafe key file is an
 // error, not a fallback.
 
-#include <mtrf/action_t.hpp>
-#include <mtrf/command_t.hpp>
-
 #include <array>
 #include <cstdint>
 #include <string>
+
+#include <mtrf/action_t.hpp>
+#include <mtrf/command_t.hpp>
 
 namespace mtrf::msg {
 

@@ -10,12 +10,12 @@
 // damped-least-squares IK of the end-effector target (clamped to the workspace box), per-group
 // follow flags from enable_mask.
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <lcm/lcm-cpp.hpp>
 
 #include "mtrf/msg/auth.hpp"
 #include "mtrf/msg/messages.hpp"
@@ -29,9 +29,9 @@
 namespace mtrf::rt {
 
 struct CommsConfig {
-  std::string lcm_url;              // "" : LCM's default (LCM_DEFAULT_URL)
+  std::string lcm_url;  // "" : LCM's default (LCM_DEFAULT_URL)
   msg::AuthKey key = msg::AuthKey::disabled();
-  int mocap_body = 0;               // mocap_t.body_id of the task object
+  int mocap_body = 0;  // mocap_t.body_id of the task object
 };
 
 class Comms {
@@ -84,9 +84,9 @@ class Comms {
   bool have_state_ = false;
   CycleStats stats_;
   int64_t now_ns_ = 0;
-  int64_t step_ = 0;                 // next observation step
+  int64_t step_ = 0;  // next observation step
   int64_t actions_accepted_ = 0;
-  int64_t answered_step_ = -1;       // obs_step of the newest accepted action
+  int64_t answered_step_ = -1;  // obs_step of the newest accepted action
   int64_t rejected_mocap_ = 0;
   std::string last_reject_reason_;
   mocap_t mocap_{};

@@ -54,10 +54,10 @@ struct ControllerConfig {
   int overrun_consecutive_max = 20;
   int overrun_single_max_periods = 5;
   safety::LimitRules limit_rules;
-  double safe_idle_gain_scale = 0.2;   // SAFE_IDLE: kp, kd scaled down (DESIGN.md §6: low gains)
-  double homed_tolerance_rad = 0.01;   // INIT -> IDLE once every joint is this close to home
+  double safe_idle_gain_scale = 0.2;    // SAFE_IDLE: kp, kd scaled down (DESIGN.md §6: low gains)
+  double homed_tolerance_rad = 0.01;    // INIT -> IDLE once every joint is this close to home
   double homed_tolerance_rad_s = 0.05;  // ... and this slow
-  int startup_listen_cycles = 5;       // cycles of zero commands before ENABLE (protocol §8)
+  int startup_listen_cycles = 5;        // cycles of zero commands before ENABLE (protocol §8)
   // End-effector box (world frame): a measured EE outside it, grown by the margin, faults.
   bool has_workspace = false;
   std::array<double, 3> workspace_min_m{}, workspace_max_m{};
@@ -109,17 +109,18 @@ struct StateSnapshot {
 };
 
 struct ControllerChannels {
-  Mailbox<TargetSet> targets;           // comms -> RT
-  Ring<CommandRequest, 16> commands;    // comms -> RT
-  Mailbox<StateSnapshot> state;         // RT -> comms
-  Ring<safety::Event, 256> events;      // RT -> comms
-  Ring<CycleSample, 4096> samples;      // RT loop -> comms
+  Mailbox<TargetSet> targets;         // comms -> RT
+  Ring<CommandRequest, 16> commands;  // comms -> RT
+  Mailbox<StateSnapshot> state;       // RT -> comms
+  Ring<safety::Event, 256> events;    // RT -> comms
+  Ring<CycleSample, 4096> samples;    // RT loop -> comms
 };
 
 class Controller {
  public:
   // Throws std::invalid_argument naming the joint or field when the config is unusable.
-  Controller(ControllerConfig config, JointBus& bus, GravityModel& gravity, ControllerChannels& channels);
+  Controller(ControllerConfig config, JointBus& bus, GravityModel& gravity,
+             ControllerChannels& channels);
 
   // One control cycle. now_ns: monotonic time of this cycle (virtual in lockstep);
   // lateness_ns: how late the previous cycle finished relative to its deadline (0 in lockstep).
@@ -163,7 +164,7 @@ class Controller {
 
   Startup startup_ = Startup::Listening;
   int startup_cycles_ = 0;
-  bool seeded_ = false;           // setpoint seeded from measured positions
+  bool seeded_ = false;  // setpoint seeded from measured positions
   safety::Mode last_mode_ = safety::Mode::Init;
 
   std::vector<hw::JointReply> replies_;

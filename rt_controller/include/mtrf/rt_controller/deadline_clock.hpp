@@ -4,9 +4,8 @@
 // loop's own compute time; a late cycle is reported (never skipped): the next deadline stays
 // one period after the previous one.
 
-#include <time.h>
-
 #include <cstdint>
+#include <time.h>
 
 namespace mtrf::rt {
 

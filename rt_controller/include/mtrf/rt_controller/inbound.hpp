@@ -19,11 +19,11 @@
 namespace mtrf::rt {
 
 enum class Refusal : int8_t {
-  Malformed = 0,    // failed the shape check, decoding or validation
-  BadAuth = 1,      // missing or wrong HMAC tag
+  Malformed = 0,     // failed the shape check, decoding or validation
+  BadAuth = 1,       // missing or wrong HMAC tag
   WrongSession = 2,  // names another session than the running one
-  Replayed = 3,     // seq not above the last accepted seq of its session
-  NoSession = 4,    // an action while no session runs
+  Replayed = 3,      // seq not above the last accepted seq of its session
+  NoSession = 4,     // an action while no session runs
 };
 inline constexpr int kRefusalKinds = 5;
 const char* to_string(Refusal r);
@@ -47,7 +47,7 @@ class ActionGate {
 
   msg::Layout layout_;
   msg::AuthKey key_;
-  int64_t session_ = 0;   // session of last_seq_
+  int64_t session_ = 0;  // session of last_seq_
   int64_t last_seq_ = -1;
   RefusalCounts refusals_;
 };

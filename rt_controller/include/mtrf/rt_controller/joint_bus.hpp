@@ -15,11 +15,11 @@
 namespace mtrf::rt {
 
 struct BusCounters {
-  uint64_t replies = 0;          // reply frames accepted
-  uint64_t decode_errors = 0;    // reply frames refused (unknown id, length, counter jump, ...)
-  uint64_t acks = 0;             // management acknowledgements received
-  uint64_t tx_errors = 0;        // frames the bus refused to queue
-  uint64_t saturated = 0;        // command frames with a field clamped to its wire range
+  uint64_t replies = 0;        // reply frames accepted
+  uint64_t decode_errors = 0;  // reply frames refused (unknown id, length, counter jump, ...)
+  uint64_t acks = 0;           // management acknowledgements received
+  uint64_t tx_errors = 0;      // frames the bus refused to queue
+  uint64_t saturated = 0;      // command frames with a field clamped to its wire range
 };
 
 class JointBus {

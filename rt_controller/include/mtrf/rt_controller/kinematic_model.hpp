@@ -6,12 +6,12 @@
 //     in mjData's own arena (no heap allocation per call).
 // Joints are matched to the robot description by name; set-up throws naming the file and joint.
 
-#include <mujoco/mujoco.h>
-
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <mujoco/mujoco.h>
 
 #include "mtrf/robot_description/description.hpp"
 #include "mtrf/rt_controller/gravity.hpp"
@@ -50,8 +50,8 @@ struct Pose {
 
 struct IkSettings {
   int max_iterations = 100;
-  double damping = 0.05;              // DLS lambda [m | rad]: bounded steps near singularities
-  double max_step_rad = 0.2;          // per iteration, per joint
+  double damping = 0.05;      // DLS lambda [m | rad]: bounded steps near singularities
+  double max_step_rad = 0.2;  // per iteration, per joint
   double position_tolerance_m = 1e-4;
   double orientation_tolerance_rad = 1e-3;
 };

@@ -9,10 +9,10 @@
 namespace mtrf::rt {
 
 struct RtSetup {
-  bool enabled = true;                 // false: lockstep/normal-priority run, nothing requested
-  int priority = 80;                   // SCHED_FIFO priority, 1..99
-  int cpu = -1;                        // CPU to pin to, -1: leave the affinity alone
-  bool lock_memory = true;             // mlockall(MCL_CURRENT | MCL_FUTURE)
+  bool enabled = true;      // false: lockstep/normal-priority run, nothing requested
+  int priority = 80;        // SCHED_FIFO priority, 1..99
+  int cpu = -1;             // CPU to pin to, -1: leave the affinity alone
+  bool lock_memory = true;  // mlockall(MCL_CURRENT | MCL_FUTURE)
   std::size_t prefault_stack_bytes = 512 * 1024;
 };
 
@@ -24,7 +24,7 @@ struct RtReport {
   std::vector<std::string> problems;  // one line per step that did not work, with the reason
 
   bool all_ok() const { return problems.empty(); }
-  std::string summary() const;        // "SCHED_FIFO 80, CPU 1, memory locked" or the problems
+  std::string summary() const;  // "SCHED_FIFO 80, CPU 1, memory locked" or the problems
 };
 
 // Applies `setup` to the calling thread (call it from the RT thread itself, before its loop).

@@ -23,17 +23,17 @@
 namespace mtrf::rt {
 
 struct LoopOptions {
-  RtSetup rt;                     // realtime only
-  bool require_rt = false;        // realtime: refuse to run when the RT set-up fails
-  int reply_timeout_ms = 100;     // lockstep: wait per cycle for the sim's replies
-  int action_timeout_ms = 1000;   // lockstep: wait per policy step for the host's action
-  int64_t max_cycles = -1;        // stop after this many cycles (-1: until stopped)
+  RtSetup rt;                    // realtime only
+  bool require_rt = false;       // realtime: refuse to run when the RT set-up fails
+  int reply_timeout_ms = 100;    // lockstep: wait per cycle for the sim's replies
+  int action_timeout_ms = 1000;  // lockstep: wait per policy step for the host's action
+  int64_t max_cycles = -1;       // stop after this many cycles (-1: until stopped)
 };
 
 struct LoopResult {
-  int exit_code = 0;          // 0 ok, 3 RT set-up refused (--require-rt)
+  int exit_code = 0;  // 0 ok, 3 RT set-up refused (--require-rt)
   int64_t cycles = 0;
-  std::string message;        // what the loop reports once (RT set-up, why it stopped)
+  std::string message;  // what the loop reports once (RT set-up, why it stopped)
 };
 
 // Both return when `stop` becomes true, the controller was asked to shut down, or max_cycles.

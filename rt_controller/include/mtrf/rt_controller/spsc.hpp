@@ -23,7 +23,8 @@ class Mailbox {
   void write(const T& value) {
     buffers_[back_] = value;
     const uint8_t published = static_cast<uint8_t>(back_ | kFreshBit);
-    back_ = static_cast<uint8_t>(middle_.exchange(published, std::memory_order_acq_rel) & kIndexMask);
+    back_ =
+        static_cast<uint8_t>(middle_.exchange(published, std::memory_order_acq_rel) & kIndexMask);
   }
 
   // Reader side. Copies the newest value into `out` and returns true if one was published since

@@ -16,7 +16,7 @@ namespace mtrf::safety {
 struct JointLimits {
   double position_min_rad = 0.0;
   double position_max_rad = 0.0;
-  double soft_margin_rad = 0.0;    // targets stay this far inside the hard range
+  double soft_margin_rad = 0.0;  // targets stay this far inside the hard range
   double velocity_rad_s = 0.0;
   double torque_Nm = 0.0;
   double torque_rate_Nm_s = 0.0;

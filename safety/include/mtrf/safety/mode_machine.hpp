@@ -1,9 +1,9 @@
 #pragma once
 // The controller mode state machine of DESIGN.md §6:
 //
-//   INIT --homing done--> IDLE --start_session--> RUNNING --action stale--> HOLD --resume--> RUNNING
-//   HOLD --action lost--> SAFE_IDLE --start_session (new id)--> IDLE --> RUNNING
-//   any --fault or estop--> FAULT (latched) --reset_fault, state inside limits--> IDLE
+//   INIT --homing done--> IDLE --start_session--> RUNNING --action stale--> HOLD --resume-->
+//   RUNNING HOLD --action lost--> SAFE_IDLE --start_session (new id)--> IDLE --> RUNNING any
+//   --fault or estop--> FAULT (latched) --reset_fault, state inside limits--> IDLE
 //
 // Pure logic, no clock and no I/O: the caller feeds it commands, watchdog verdicts and faults
 // and reads the mode. Every call is RT-safe (no allocation) and reports the resulting
@@ -29,9 +29,9 @@ enum class Verb : int8_t {
 
 // What happened to a command. Refusals are negative, like errors; the controller counts them.
 enum class CommandResult : int8_t {
-  Accepted = 0,             // mode changed (or the request was already satisfied)
-  RefusedMode = -1,         // not allowed in the current mode
-  RefusedSession = -2,      // names another session than the running one / an id already used
+  Accepted = 0,               // mode changed (or the request was already satisfied)
+  RefusedMode = -1,           // not allowed in the current mode
+  RefusedSession = -2,        // names another session than the running one / an id already used
   RefusedOutsideLimits = -3,  // reset_fault while the measured state is still outside limits
   RefusedUnknownVerb = -4,
 };
@@ -43,7 +43,7 @@ enum class ActionAge : int8_t { Fresh, Stale, Lost };
 class ModeMachine {
  public:
   Mode mode() const { return mode_; }
-  int64_t session_id() const { return session_id_; }  // 0: none
+  int64_t session_id() const { return session_id_; }   // 0: none
   uint64_t fault_bits() const { return fault_bits_; }  // latched causes of FAULT
   bool shutdown_requested() const { return shutdown_requested_; }
 

@@ -45,18 +45,20 @@ enum class Reaction : int8_t { None = 0, Clamp = 1, Hold = 2, SafeIdle = 3, Faul
 const char* to_string(Mode mode);
 const char* to_string(FaultCode code);  // stable snake_case names, as in docs/safety.md
 
-constexpr uint64_t fault_bit(FaultCode code) { return uint64_t{1} << static_cast<int>(code); }
+constexpr uint64_t fault_bit(FaultCode code) {
+  return uint64_t{1} << static_cast<int>(code);
+}
 
 // One safety reaction, reported on change (start and end of a condition).
 struct Event {
   FaultCode code = FaultCode::None;
-  int32_t joint = -1;       // joint index, -1 when not joint-specific
-  double measured = 0.0;    // offending value, unit of the limit
-  double limit = 0.0;       // the limit it broke (rad, rad/s, N·m, N·m/s, °C, m, ms, cycles)
+  int32_t joint = -1;     // joint index, -1 when not joint-specific
+  double measured = 0.0;  // offending value, unit of the limit
+  double limit = 0.0;     // the limit it broke (rad, rad/s, N·m, N·m/s, °C, m, ms, cycles)
   Reaction reaction = Reaction::None;
   Mode mode_before = Mode::Init;
   Mode mode_after = Mode::Init;
-  bool active = true;       // true: started; false: cleared
+  bool active = true;  // true: started; false: cleared
 };
 
 }  // namespace mtrf::safety

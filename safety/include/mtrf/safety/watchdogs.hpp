@@ -17,8 +17,14 @@ class ActionWatchdog {
  public:
   ActionWatchdog(int64_t hold_after_ns, int64_t safe_idle_after_ns);
 
-  void arm_rt(int64_t now_ns) { last_ns_ = now_ns; armed_ = true; }
-  void on_valid_action_rt(int64_t now_ns) { last_ns_ = now_ns; armed_ = true; }
+  void arm_rt(int64_t now_ns) {
+    last_ns_ = now_ns;
+    armed_ = true;
+  }
+  void on_valid_action_rt(int64_t now_ns) {
+    last_ns_ = now_ns;
+    armed_ = true;
+  }
   ActionAge check_rt(int64_t now_ns) const;
   int64_t age_ns(int64_t now_ns) const { return armed_ ? now_ns - last_ns_ : -1; }
 
@@ -71,7 +77,10 @@ class DeadlineMonitor {
 class MocapWatchdog {
  public:
   explicit MocapWatchdog(int64_t stale_ns) : stale_ns_(stale_ns) {}
-  void on_sample_rt(int64_t now_ns) { last_ns_ = now_ns; seen_ = true; }
+  void on_sample_rt(int64_t now_ns) {
+    last_ns_ = now_ns;
+    seen_ = true;
+  }
   bool fresh_rt(int64_t now_ns) const { return seen_ && now_ns - last_ns_ < stale_ns_; }
   int64_t age_ns(int64_t now_ns) const { return seen_ ? now_ns - last_ns_ : -1; }
 

@@ -36,12 +36,14 @@ class FaultyBus final : public hw::Bus {
   hw::TxResult send_rt(const hw::Frame& f) noexcept override;
   hw::RxResult receive_rt(hw::Frame& out) noexcept override;
   void flush_rt() noexcept override { inner_->flush_rt(); }
-  hw::WaitResult wait_rt(std::chrono::nanoseconds timeout) noexcept override { return inner_->wait_rt(timeout); }
+  hw::WaitResult wait_rt(std::chrono::nanoseconds timeout) noexcept override {
+    return inner_->wait_rt(timeout);
+  }
   hw::BusStats stats_rt() const noexcept override { return inner_->stats_rt(); }
   const char* name() const noexcept override { return inner_->name(); }
 
  private:
-  bool lose_rt();                  // draws drop; counts
+  bool lose_rt();  // draws drop; counts
   void maybe_corrupt_rt(hw::Frame& f);
 
   hw::Bus* inner_;

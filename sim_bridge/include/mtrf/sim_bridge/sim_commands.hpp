@@ -4,10 +4,10 @@
 // (evaluation only: counted), physics paused. Timed faults expire by themselves. Set-up code may
 // allocate; apply() and tick() run once per control period in sim_bridge's loop.
 
-#include <mtrf/sim_command_t.hpp>
-
 #include <string>
 #include <vector>
+
+#include <mtrf/sim_command_t.hpp>
 
 #include "mtrf/hw/layout.hpp"
 #include "mtrf/sim_bridge/faulty_bus.hpp"

@@ -3,11 +3,11 @@
 // actuators are matched to the robot description by name, driven by the virtual motor firmware
 // (virtual_firmware.hpp) one control period at a time. Set-up throws naming the file and joint.
 
-#include <mujoco/mujoco.h>
-
 #include <array>
 #include <string>
 #include <vector>
+
+#include <mujoco/mujoco.h>
 
 #include "mtrf/robot_description/description.hpp"
 #include "mtrf/sim_bridge/virtual_firmware.hpp"
@@ -39,7 +39,7 @@ class Simulation {
   void hold(VirtualFirmware& firmware, double period_s);
 
   double time_s() const { return data_->time; }
-  const double* q() const { return q_.data(); }    // robot joints, description order
+  const double* q() const { return q_.data(); }  // robot joints, description order
   const double* qd() const { return qd_.data(); }
   const double* tau() const { return tau_.data(); }
   // Pose of a named body (e.g. "object"); false if the scene has none.

@@ -19,11 +19,12 @@
 namespace mtrf::sim {
 
 struct MotorModel {
-  double torque_limit_Nm = 1.0;        // the motor's own limit (robot description torque_Nm)
-  double temperature_limit_C = 80.0;   // OVER_TEMPERATURE above this (latched)
+  double torque_limit_Nm = 1.0;       // the motor's own limit (robot description torque_Nm)
+  double temperature_limit_C = 80.0;  // OVER_TEMPERATURE above this (latched)
   double ambient_C = 25.0;
-  // First-order thermal model: dT/dt = (heating_C_per_s_per_Nm2 * tau^2 - (T - ambient)) / time_constant.
-  double heating_C_per_Nm2 = 2.0;      // steady-state rise per N·m² of held torque
+  // First-order thermal model: dT/dt = (heating_C_per_s_per_Nm2 * tau^2 - (T - ambient)) /
+  // time_constant.
+  double heating_C_per_Nm2 = 2.0;  // steady-state rise per N·m² of held torque
   double thermal_time_constant_s = 60.0;
 
   // A motor sized for its joint: holding the full torque settles 40 °C above ambient, so a joint
@@ -38,8 +39,8 @@ struct MotorModel {
 };
 
 struct FirmwareConfig {
-  double command_timeout_s = 0.025;    // protocol §6.4
-  std::vector<MotorModel> motors;      // one per joint, layout order
+  double command_timeout_s = 0.025;  // protocol §6.4
+  std::vector<MotorModel> motors;    // one per joint, layout order
 };
 
 class VirtualFirmware {
@@ -61,9 +62,13 @@ class VirtualFirmware {
   void reply_rt(const double* q_rad, const double* qd_rad_s, const double* tau_Nm, bool reply_all);
 
   // Fault injection: bits OR-ed into the joint's fault byte (latched bits stay until cleared).
-  void inject_fault_bits(int joint, uint8_t bits) { faults_[static_cast<std::size_t>(joint)] |= bits; }
+  void inject_fault_bits(int joint, uint8_t bits) {
+    faults_[static_cast<std::size_t>(joint)] |= bits;
+  }
   // Adds an offset to the position the joint reports (encoder spike), 0 to clear.
-  void set_encoder_offset(int joint, double offset_rad) { spike_[static_cast<std::size_t>(joint)] = offset_rad; }
+  void set_encoder_offset(int joint, double offset_rad) {
+    spike_[static_cast<std::size_t>(joint)] = offset_rad;
+  }
 
   bool enabled(int joint) const { return enabled_[static_cast<std::size_t>(joint)] != 0; }
   uint8_t fault_bits(int joint) const { return faults_[static_cast<std::size_t>(joint)]; }
