@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "loopback_rig.hpp"
+#include "mtrf/rt_controller/deadline_clock.hpp"
 #include "mtrf/rt_controller/kinematic_model.hpp"
+#include "mtrf/rt_controller/rt_setup.hpp"
 
 namespace {
 
@@ -30,7 +32,7 @@ double percentile(std::vector<double> v, double p) {
 
 int main(int argc, char** argv) {
   using namespace mtrf;
-  const int cycles = argc > 1 ? std::atoi(argv[1]) : 20000;
+  const int cycles = argc > 1 ? std::atoi(argv[1]) : 10000;
   rt::testing::LoopbackRig rig;
   // The real gravity model instead of the rig's none: its mj_rne is part of the cycle.
   rt::MjcfModel model(rig.description.resolve_path(rig.description.models.kinematics_mjcf),
@@ -47,6 +49,9 @@ int main(int argc, char** argv) {
   }
   rig.command(safety::Verb::StartSession, 1);
   rig.cycle();
+  // Measure as the RT thread runs: SCHED_FIFO and locked memory where permitted, so the figures
+  // are compute, not preemption by the rest of the machine.
+  const std::string rt_setup = rt::apply_rt_setup(rt::RtSetup{}).summary();
   for (const safety::Event& e : rig.events()) {
     if (e.reaction == safety::Reaction::Fault) {
       std::fprintf(stderr, "fault: %s joint %d measured %g limit %g\n", safety::to_string(e.code),
@@ -59,6 +64,7 @@ int main(int argc, char** argv) {
     std::vector<double> target = rig.home();
     std::vector<double> samples;
     samples.reserve(static_cast<std::size_t>(cycles));
+    rt::DeadlineClock clock(1'000'000);
     rt::TargetSet t;
     t.session_id = 1;
     for (std::size_t j = 0; j < rig.n; ++j) t.follow[j] = 1;
@@ -72,6 +78,7 @@ int main(int argc, char** argv) {
         t.received_ns = rig.now_ns;
         rig.channels.targets.write(t);
       }
+      clock.wait_rt();  // paced like the RT loop: a busy SCHED_FIFO loop would be throttled
       rig.cycle();
       samples.push_back(static_cast<double>(rig.last_step_ns) / 1000.0);
       for (const safety::Event& e : rig.events()) {
@@ -83,9 +90,10 @@ int main(int argc, char** argv) {
     }
     std::printf(
         "{\"config\": \"%s\", \"joints\": %zu, \"cycles\": %d, \"p50_us\": %.2f, \"p99_us\": %.2f, "
-        "\"max_us\": %.2f, \"mode\": \"%s\"}\n",
+        "\"max_us\": %.2f, \"mode\": \"%s\", \"rt_setup\": \"%s\"}\n",
         config, rig.n, cycles, percentile(samples, 0.50), percentile(samples, 0.99),
-        *std::max_element(samples.begin(), samples.end()), safety::to_string(rig.mode()));
+        *std::max_element(samples.begin(), samples.end()), safety::to_string(rig.mode()),
+        rt_setup.c_str());
   }
   return 0;
 }

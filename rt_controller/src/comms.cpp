@@ -116,7 +116,7 @@ void Comms::on_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*chan
 }
 
 void Comms::on_mocap(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
-  mocap_t m;
+  mocap_t m{};
   if (msg::Verdict v = msg::decode_and_validate(
           rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, m);
       !v) {

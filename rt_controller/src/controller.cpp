@@ -18,7 +18,7 @@ int64_t to_ns(double s) {
   return static_cast<int64_t>(std::llround(s * 1e9));
 }
 
-const ControllerConfig& checked(const ControllerConfig& c, const JointBus& bus) {
+ControllerConfig checked(ControllerConfig c, const JointBus& bus) {
   if (c.joints.empty() || c.joints.size() > kMaxJoints) {
     throw std::invalid_argument("Controller: " + std::to_string(c.joints.size()) +
                                 " joints; supported 1.." + std::to_string(kMaxJoints));
@@ -50,7 +50,7 @@ const ControllerConfig& checked(const ControllerConfig& c, const JointBus& bus) 
 
 Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gravity,
                        ControllerChannels& channels)
-    : config_(checked(config, bus)),
+    : config_(checked(std::move(config), bus)),
       n_(config_.joints.size()),
       bus_(&bus),
       gravity_(&gravity),

@@ -112,8 +112,9 @@ IkResult Kinematics::solve(const Pose& target, double* q_rad) {
     for (Eigen::Index c = 0; c < n_arm; ++c) {
       const int dof = model_->dof_adr(static_cast<std::size_t>(arm_[static_cast<std::size_t>(c)]));
       for (int i = 0; i < 3; ++i) {
-        J(i, c) = jacp[static_cast<std::size_t>(i * m->nv + dof)];
-        J(3 + i, c) = jacr[static_cast<std::size_t>(i * m->nv + dof)];
+        const std::size_t at = static_cast<std::size_t>(i) * static_cast<std::size_t>(m->nv) + static_cast<std::size_t>(dof);
+        J(i, c) = jacp[at];
+        J(3 + i, c) = jacr[at];
       }
     }
     // Damped least squares: dq = J^T (J J^T + lambda^2 I)^-1 e.

@@ -102,7 +102,7 @@ void SimCommands::clear(int8_t fault, const std::string& target) {
 std::string SimCommands::apply(const sim_command_t& c, double now_s) {
   switch (c.verb) {
     case S::VERB_INJECT_FAULT: {
-      const std::string error = inject(c);
+      std::string error = inject(c);
       if (!error.empty()) return error;
       ++faults_injected_;
       if (c.duration_s > 0) timed_.push_back({c.fault, c.target, now_s + c.duration_s});

@@ -301,7 +301,7 @@ struct Profile {
 
   // State at time t in [0, duration()); `cursor` must not decrease between calls on one profile.
   State at(double t, int& cursor) const noexcept {
-    while (cursor + 1 < n && t >= t_start[static_cast<std::size_t>(cursor + 1)]) ++cursor;
+    while (cursor + 1 < n && t >= t_start[static_cast<std::size_t>(cursor) + 1]) ++cursor;
     const auto k = static_cast<std::size_t>(cursor);
     return integrate({p[k], v[k], a[k]}, jerk[k], t - t_start[k]);
   }
