@@ -118,9 +118,17 @@ int run(int argc, char** argv) {
   // Soft stop (protocol §8): every motor to DISABLED (zero torque) before the process exits.
   joint_bus.broadcast_rt(mtrf::hw::protocol::Verb::kDisable);
   for (std::size_t b = 0; b < joint_bus.bus_count(); ++b) joint_bus.bus(b).flush_rt();
-  std::fprintf(stderr, "rt_controller: %s; stopped after %lld cycles in mode %s\n",
+  std::string faults;
+  for (int code = 1; code < mtrf::safety::kFaultCodeCount; ++code) {
+    if (((controller.last_state().fault_bits >> code) & 1U) != 0) {
+      faults += std::string(faults.empty() ? "" : ", ") +
+                mtrf::safety::to_string(static_cast<mtrf::safety::FaultCode>(code));
+    }
+  }
+  std::fprintf(stderr, "rt_controller: %s; stopped after %lld cycles in mode %s%s%s\n",
                r.message.c_str(), static_cast<long long>(r.cycles),
-               mtrf::safety::to_string(controller.mode()));
+               mtrf::safety::to_string(controller.mode()), faults.empty() ? "" : ", faults: ",
+               faults.c_str());
   return r.exit_code;
 }
 

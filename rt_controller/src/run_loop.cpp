@@ -61,6 +61,13 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
     rt_done = true;
   });
 
+  // Say once, at start, how the RT set-up went (the RT thread itself never logs).
+  while (rt_status.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::fprintf(stderr, "rt_controller: %s%s\n", rt_message.c_str(),
+               rt_status.load() == 1 && rt_message.find("complete") == std::string::npos
+                   ? " (running anyway; --require-rt refuses)"
+                   : "");
+
   // Comms side on this thread, paced by the wall clock.
   const int64_t status_ns = 1'000'000'000LL / d.rates.status_hz;
   const int64_t policy_ns = 1'000'000'000LL / d.rates.policy_hz;

@@ -15,7 +15,11 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <sched.h>
 #include <time.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>
@@ -79,6 +83,7 @@ int run(int argc, char** argv) {
   double mocap_noise_m = 0.0;
   int64_t max_cycles = -1;
   int command_timeout_ms = 1000;
+  int rt_priority = 70;
   app.add_option("--robot", robot_path, "robot description YAML")
       ->required()
       ->check(CLI::ExistingFile);
@@ -93,6 +98,7 @@ int run(int argc, char** argv) {
   app.add_option("--max-cycles", max_cycles, "stop after this many control periods");
   app.add_option("--command-timeout-ms", command_timeout_ms,
                  "lockstep: how long to wait for the controller's commands each cycle");
+  app.add_option("--rt-priority", rt_priority, "realtime mode: SCHED_FIFO priority (0: normal)");
   CLI11_PARSE(app, argc, argv);
 
   const mtrf::robot::Description d = mtrf::robot::load_description(robot_path);
@@ -134,6 +140,17 @@ int run(int argc, char** argv) {
   std::fprintf(stderr, "sim_bridge: %s on %s, %zu joints, %s\n", d.id.c_str(), scene_path.c_str(),
                d.joints.size(), lockstep ? "lockstep" : "realtime");
 
+  if (!lockstep) {
+    // Realtime: the sim stands in for motors, which never miss a cycle; without a real-time
+    // priority a busy machine preempts it for milliseconds and the controller faults on missing
+    // replies. SCHED_FIFO below the controller's RT thread where permitted.
+    sched_param param{};
+    param.sched_priority = rt_priority;
+    if (rt_priority > 0 && sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+      std::fprintf(stderr, "sim_bridge: SCHED_FIFO %d refused (%s): running at normal priority\n", rt_priority,
+                   std::strerror(errno));
+    }
+  }
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
   int64_t cycle = 0, missed = 0;
