@@ -18,7 +18,8 @@ TEST(WireSchema, FingerprintsAreTheGeneratedHashes) {
 TEST(WireSchema, ReportsTheFieldThatIsTruncated) {
   auto m = make_mocap(0);
   auto bytes = encode(m);
-  bytes.resize(bytes.size() - 2);
+  bytes.pop_back();
+  bytes.pop_back();
   const std::string why = wire::walk(schema_of<mocap_t>(), bytes.data(), bytes.size());
   EXPECT_NE(why.find("mocap_t.quat: truncated"), std::string::npos) << why;
 }
