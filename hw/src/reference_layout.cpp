@@ -14,6 +14,7 @@ constexpr ScaleClass kArmScale[7] = {
 std::vector<JointNode> joints(const std::string& arm, const std::string& f12,
                               const std::string& f34) {
   std::vector<JointNode> j;
+  j.reserve(23);
   for (int i = 0; i < 7; ++i) {
     j.push_back({"arm_j" + std::to_string(i), arm, static_cast<std::uint8_t>(1 + i), kArmScale[i]});
   }
