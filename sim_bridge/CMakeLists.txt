@@ -2,6 +2,7 @@
 # side of docs/can_protocol.md on any hw::Bus; Simulation drives a MuJoCo scene with it.
 add_library(mtrf_sim_bridge
   src/faulty_bus.cpp
+  src/mocap_emulator.cpp
   src/sim_commands.cpp
   src/simulation.cpp
   src/virtual_firmware.cpp)

@@ -112,7 +112,8 @@ IkResult Kinematics::solve(const Pose& target, double* q_rad) {
     for (Eigen::Index c = 0; c < n_arm; ++c) {
       const int dof = model_->dof_adr(static_cast<std::size_t>(arm_[static_cast<std::size_t>(c)]));
       for (int i = 0; i < 3; ++i) {
-        const std::size_t at = static_cast<std::size_t>(i) * static_cast<std::size_t>(m->nv) + static_cast<std::size_t>(dof);
+        const std::size_t at = static_cast<std::size_t>(i) * static_cast<std::size_t>(m->nv) +
+                               static_cast<std::size_t>(dof);
         J(i, c) = jacp[at];
         J(3 + i, c) = jacr[at];
       }

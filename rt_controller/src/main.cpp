@@ -127,8 +127,8 @@ int run(int argc, char** argv) {
   }
   std::fprintf(stderr, "rt_controller: %s; stopped after %lld cycles in mode %s%s%s\n",
                r.message.c_str(), static_cast<long long>(r.cycles),
-               mtrf::safety::to_string(controller.mode()), faults.empty() ? "" : ", faults: ",
-               faults.c_str());
+               mtrf::safety::to_string(controller.mode()),
+               faults.empty() ? "" : ", faults: ", faults.c_str());
   return r.exit_code;
 }
 

@@ -4,22 +4,21 @@
 //
 // Per control period: take the controller's command frames from the shared-memory buses, let the
 // virtual motor firmware turn them into joint torques, step MuJoCo, answer with reply frames.
-// Publishes the object's pose on <robot>/MOCAP at the mocap rate (optional Gaussian noise).
+// Publishes the object's pose on <robot>/MOCAP at the mocap rate (noise, latency, dropouts).
 // Lockstep: waits for each cycle's commands (deterministic; the controller sets the pace).
 // Realtime: paced by the wall clock; missing commands are simply missing.
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <random>
-#include <string>
 #include <sched.h>
+#include <string>
 #include <time.h>
-
-#include <cerrno>
-#include <cstring>
 
 #include <CLI/CLI.hpp>
 #include <lcm/lcm-cpp.hpp>
@@ -30,6 +29,7 @@
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
 #include "mtrf/sim_bridge/faulty_bus.hpp"
+#include "mtrf/sim_bridge/mocap_emulator.hpp"
 #include "mtrf/sim_bridge/sim_commands.hpp"
 #include "mtrf/sim_bridge/simulation.hpp"
 #include "mtrf/sim_bridge/virtual_firmware.hpp"
@@ -80,7 +80,7 @@ int run(int argc, char** argv) {
   std::string robot_path, scene_path, lcm_url;
   bool lockstep = false;
   uint32_t seed = 1;
-  double mocap_noise_m = 0.0;
+  mtrf::sim::MocapConfig mocap_config;
   int64_t max_cycles = -1;
   int command_timeout_ms = 1000;
   int rt_priority = 70;
@@ -92,8 +92,12 @@ int run(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_flag("--lockstep", lockstep, "wait for each cycle's commands (deterministic)");
   app.add_option("--seed", seed, "seed of the mocap noise");
-  app.add_option("--mocap-noise-m", mocap_noise_m,
+  app.add_option("--mocap-noise-m", mocap_config.noise_m,
                  "std of Gaussian noise on the mocap position [m]");
+  app.add_option("--mocap-latency-s", mocap_config.latency_s,
+                 "capture-to-publish delay of mocap [s]");
+  app.add_option("--mocap-dropout", mocap_config.dropout_probability,
+                 "probability that a mocap sample loses the object (valid = false)");
   app.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL or LCM's default)");
   app.add_option("--max-cycles", max_cycles, "stop after this many control periods");
   app.add_option("--command-timeout-ms", command_timeout_ms,
@@ -131,9 +135,7 @@ int run(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   const double period_s = 1.0 / d.rates.control_hz;
   const int mocap_every = d.rates.control_hz / d.rates.mocap_hz;
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, mocap_noise_m);
-  mtrf::mocap_t mocap = mtrf::msg::make_mocap(0);
+  mtrf::sim::MocapEmulator mocap(mocap_config, seed);
   const std::string mocap_channel = mtrf::msg::channel(d.id, mtrf::msg::kChannelMocap);
   mtrf::sim::BodyPose object;
   const bool has_object = sim.body_pose("object", object);
@@ -147,8 +149,8 @@ int run(int argc, char** argv) {
     sched_param param{};
     param.sched_priority = rt_priority;
     if (rt_priority > 0 && sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
-      std::fprintf(stderr, "sim_bridge: SCHED_FIFO %d refused (%s): running at normal priority\n", rt_priority,
-                   std::strerror(errno));
+      std::fprintf(stderr, "sim_bridge: SCHED_FIFO %d refused (%s): running at normal priority\n",
+                   rt_priority, std::strerror(errno));
     }
   }
   timespec next{};
@@ -186,14 +188,11 @@ int run(int argc, char** argv) {
     ++cycle;
     if (has_object && cycle % mocap_every == 0 && !commands.mocap_dropout()) {
       sim.body_pose("object", object);
-      mocap.utime = wall_utime();
-      mocap.seq = cycle / mocap_every;
-      for (int i = 0; i < 3; ++i)
-        mocap.pos[i] =
-            object.pos_m[static_cast<std::size_t>(i)] + (mocap_noise_m > 0 ? noise(rng) : 0.0);
-      for (int i = 0; i < 4; ++i) mocap.quat[i] = object.quat_wxyz[static_cast<std::size_t>(i)];
-      mocap.valid = 1;
-      lcm.publish(mocap_channel, &mocap);
+      mocap.capture(object, sim.time_s(), wall_utime());
+    }
+    while (auto m = mocap.due(sim.time_s())) {
+      m->utime = wall_utime();
+      lcm.publish(mocap_channel, &*m);
     }
   }
   std::fprintf(stderr,

@@ -10,3 +10,9 @@ mtrf_add_gtest(sim_models_tests
   LABELS unit
   TIMEOUT 300)
 # --- end models ----------------------------------------------------------------------------------
+
+# --- sim_bridge components (lead) ----------------------------------------------------------------
+mtrf_add_gtest(sim_bridge_tests
+  SOURCES mocap_emulator_test.cpp faulty_bus_test.cpp virtual_firmware_test.cpp
+  LIBS mtrf::sim_bridge mtrf::robot_bindings
+  LABELS unit)
