@@ -1,6 +1,7 @@
 # sim_bridge: MuJoCo plays the robot (DESIGN.md §8). The virtual motor firmware implements the motor
 # side of docs/can_protocol.md on any hw::Bus; Simulation drives a MuJoCo scene with it.
 add_library(mtrf_sim_bridge
+  src/fault_schedule.cpp
   src/faulty_bus.cpp
   src/mocap_emulator.cpp
   src/sim_commands.cpp
@@ -10,7 +11,7 @@ add_library(mtrf::sim_bridge ALIAS mtrf_sim_bridge)
 target_include_directories(mtrf_sim_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mtrf_sim_bridge
   PUBLIC mtrf::hw mtrf::robot_description mtrf::lcmtypes mujoco::mujoco
-  PRIVATE mtrf::options)
+  PRIVATE yaml-cpp mtrf::options)
 
 add_executable(sim_bridge src/main.cpp)
 target_link_libraries(sim_bridge PRIVATE mtrf::sim_bridge mtrf::robot_bindings mtrf::lcmtypes CLI11::CLI11 mtrf::options)

@@ -28,6 +28,7 @@
 #include "mtrf/msg/receive.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
+#include "mtrf/sim_bridge/fault_schedule.hpp"
 #include "mtrf/sim_bridge/faulty_bus.hpp"
 #include "mtrf/sim_bridge/mocap_emulator.hpp"
 #include "mtrf/sim_bridge/sim_commands.hpp"
@@ -84,6 +85,7 @@ int run(int argc, char** argv) {
   int64_t max_cycles = -1;
   int command_timeout_ms = 1000;
   int rt_priority = 70;
+  std::string faults_path;
   app.add_option("--robot", robot_path, "robot description YAML")
       ->required()
       ->check(CLI::ExistingFile);
@@ -102,6 +104,8 @@ int run(int argc, char** argv) {
   app.add_option("--max-cycles", max_cycles, "stop after this many control periods");
   app.add_option("--command-timeout-ms", command_timeout_ms,
                  "lockstep: how long to wait for the controller's commands each cycle");
+  app.add_option("--faults", faults_path, "fault schedule YAML (docs/sim_bridge.md)")
+      ->check(CLI::ExistingFile);
   app.add_option("--rt-priority", rt_priority, "realtime mode: SCHED_FIFO priority (0: normal)");
   CLI11_PARSE(app, argc, argv);
 
@@ -122,6 +126,9 @@ int run(int argc, char** argv) {
   mtrf::sim::Simulation sim(scene_path, d);
   mtrf::sim::VirtualFirmware firmware(layout, bus_ptrs, firmware_config(d));
   mtrf::sim::SimCommands commands(layout, faulty_ptrs, firmware, sim);
+  mtrf::sim::FaultSchedule schedule =
+      faults_path.empty() ? mtrf::sim::FaultSchedule::from_string("faults: []", "(none)")
+                          : mtrf::sim::FaultSchedule::load(faults_path);
   lcm::LCM lcm(lcm_url);
   if (!lcm.good()) throw std::runtime_error("cannot open LCM on '" + lcm_url + "'");
   SimCommandReceiver receiver{&commands, &sim, mtrf::robot::to_message_layout(d)};
@@ -172,6 +179,12 @@ int run(int argc, char** argv) {
       clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
     }
     while (lcm.handleTimeout(0) > 0) {
+    }
+    while (const mtrf::sim_command_t* c = schedule.due(sim.time_s())) {
+      if (const std::string why = commands.apply(*c, sim.time_s()); !why.empty()) {
+        std::fprintf(stderr, "sim_bridge: scheduled fault at %.3f s refused: %s\n", sim.time_s(),
+                     why.c_str());
+      }
     }
     commands.tick(sim.time_s());
     for (auto* f : faulty_ptrs) f->set_time(sim.time_s());

@@ -10,7 +10,8 @@ MocapEmulator::MocapEmulator(MocapConfig config, uint32_t seed)
     : config_(config), rng_(seed), noise_(0.0, config.noise_m > 0 ? config.noise_m : 1.0) {
   if (!(config.noise_m >= 0) || !(config.latency_s >= 0) ||
       !(config.dropout_probability >= 0 && config.dropout_probability <= 1)) {
-    throw std::invalid_argument("MocapEmulator: noise_m and latency_s must be >= 0, dropout_probability in [0, 1]");
+    throw std::invalid_argument(
+        "MocapEmulator: noise_m and latency_s must be >= 0, dropout_probability in [0, 1]");
   }
 }
 
@@ -21,7 +22,8 @@ void MocapEmulator::capture(const BodyPose& truth, double now_s, int64_t utime) 
   const bool lost = config_.dropout_probability > 0 && unit_(rng_) < config_.dropout_probability;
   m.valid = lost ? 0 : 1;
   for (int i = 0; i < 3; ++i) {
-    m.pos[i] = truth.pos_m[static_cast<std::size_t>(i)] + (config_.noise_m > 0 ? noise_(rng_) : 0.0);
+    m.pos[i] =
+        truth.pos_m[static_cast<std::size_t>(i)] + (config_.noise_m > 0 ? noise_(rng_) : 0.0);
   }
   for (int i = 0; i < 4; ++i) m.quat[i] = truth.quat_wxyz[static_cast<std::size_t>(i)];
   pending_.emplace_back(now_s + config_.latency_s, m);

@@ -1,8 +1,8 @@
 #include "mtrf/sim_bridge/mocap_emulator.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 namespace mtrf::sim {
 namespace {
@@ -54,10 +54,12 @@ TEST(MocapEmulator, DropsTheConfiguredFractionOfSamples) {
 }
 
 TEST(MocapEmulator, RefusesImpossibleSettings) {
-  EXPECT_THROW(MocapEmulator({.noise_m = -1, .latency_s = 0, .dropout_probability = 0, .body_id = 0}, 1),
-               std::invalid_argument);
-  EXPECT_THROW(MocapEmulator({.noise_m = 0, .latency_s = 0, .dropout_probability = 1.5, .body_id = 0}, 1),
-               std::invalid_argument);
+  EXPECT_THROW(
+      MocapEmulator({.noise_m = -1, .latency_s = 0, .dropout_probability = 0, .body_id = 0}, 1),
+      std::invalid_argument);
+  EXPECT_THROW(
+      MocapEmulator({.noise_m = 0, .latency_s = 0, .dropout_probability = 1.5, .body_id = 0}, 1),
+      std::invalid_argument);
 }
 
 }  // namespace

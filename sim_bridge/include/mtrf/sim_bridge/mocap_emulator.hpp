@@ -4,21 +4,21 @@
 // published at t + latency), and dropouts (the tracker loses the body: valid = false).
 // Deterministic for a given seed.
 
-#include <mtrf/mocap_t.hpp>
-
 #include <cstdint>
 #include <deque>
 #include <optional>
 #include <random>
+
+#include <mtrf/mocap_t.hpp>
 
 #include "mtrf/sim_bridge/simulation.hpp"
 
 namespace mtrf::sim {
 
 struct MocapConfig {
-  double noise_m = 0.0;               // std of the noise on each position axis [m]
-  double latency_s = 0.0;             // capture-to-publish delay [s]
-  double dropout_probability = 0.0;   // per sample: the body is not tracked
+  double noise_m = 0.0;              // std of the noise on each position axis [m]
+  double latency_s = 0.0;            // capture-to-publish delay [s]
+  double dropout_probability = 0.0;  // per sample: the body is not tracked
   int32_t body_id = 0;
 };
 
