@@ -1,13 +1,13 @@
 #include "mtrf/sim_bridge/fault_schedule.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <array>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include <yaml-cpp/yaml.h>
 
 #include "mtrf/msg/sim_command.hpp"
 
@@ -16,16 +16,17 @@ namespace {
 
 using S = sim_command_t;
 
-constexpr std::array<std::pair<const char*, int8_t>, 10> kFaults{{{"all", S::FAULT_ALL},
-                                                                   {"frame_drop", S::FAULT_FRAME_DROP},
-                                                                   {"frame_delay", S::FAULT_FRAME_DELAY},
-                                                                   {"frame_corrupt", S::FAULT_FRAME_CORRUPT},
-                                                                   {"bus_off", S::FAULT_BUS_OFF},
-                                                                   {"motor_fault", S::FAULT_MOTOR_FAULT},
-                                                                   {"encoder_spike", S::FAULT_ENCODER_SPIKE},
-                                                                   {"mocap_dropout", S::FAULT_MOCAP_DROPOUT},
-                                                                   {"estop", S::FAULT_ESTOP},
-                                                                   {"object_push", S::FAULT_OBJECT_PUSH}}};
+constexpr std::array<std::pair<const char*, int8_t>, 10> kFaults{
+    {{"all", S::FAULT_ALL},
+     {"frame_drop", S::FAULT_FRAME_DROP},
+     {"frame_delay", S::FAULT_FRAME_DELAY},
+     {"frame_corrupt", S::FAULT_FRAME_CORRUPT},
+     {"bus_off", S::FAULT_BUS_OFF},
+     {"motor_fault", S::FAULT_MOTOR_FAULT},
+     {"encoder_spike", S::FAULT_ENCODER_SPIKE},
+     {"mocap_dropout", S::FAULT_MOCAP_DROPOUT},
+     {"estop", S::FAULT_ESTOP},
+     {"object_push", S::FAULT_OBJECT_PUSH}}};
 
 bool fault_code(const std::string& name, int8_t& out) {
   for (const auto& [n, code] : kFaults) {
@@ -46,10 +47,12 @@ FaultSchedule FaultSchedule::from_string(const std::string& yaml, const std::str
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::ParserException& e) {
-    throw std::runtime_error(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw std::runtime_error(source + ":" + std::to_string(e.mark.line + 1) +
+                             ": YAML syntax error: " + e.msg);
   }
   const YAML::Node faults = root["faults"];
-  if (!faults || !faults.IsSequence()) throw std::runtime_error(source + ": faults: missing (a list of entries)");
+  if (!faults || !faults.IsSequence())
+    throw std::runtime_error(source + ": faults: missing (a list of entries)");
   msg::Layout unchecked;  // sizes of set_state are not used here
   for (std::size_t i = 0; i < faults.size(); ++i) {
     const YAML::Node e = faults[i];
@@ -74,7 +77,9 @@ FaultSchedule FaultSchedule::from_string(const std::string& yaml, const std::str
       }
       const std::string name = e[key].as<std::string>();
       if (!fault_code(name, c.command.fault)) {
-        fail(key, name, "unknown fault (frame_drop, frame_delay, frame_corrupt, bus_off, motor_fault, encoder_spike, mocap_dropout, estop, object_push, all)");
+        fail(key, name,
+             "unknown fault (frame_drop, frame_delay, frame_corrupt, bus_off, motor_fault, "
+             "encoder_spike, mocap_dropout, estop, object_push, all)");
         continue;
       }
       if (clear) c.command.verb = S::VERB_CLEAR_FAULT;
@@ -83,7 +88,8 @@ FaultSchedule FaultSchedule::from_string(const std::string& yaml, const std::str
       if (e["duration_s"]) c.command.duration_s = e["duration_s"].as<double>();
       for (auto it = e.begin(); it != e.end(); ++it) {
         const std::string k = it->first.as<std::string>();
-        if (k != "at_s" && k != "fault" && k != "clear" && k != "target" && k != "value" && k != "duration_s") {
+        if (k != "at_s" && k != "fault" && k != "clear" && k != "target" && k != "value" &&
+            k != "duration_s") {
           fail(k, it->second.IsScalar() ? it->second.Scalar() : "...", "unknown key");
         }
       }
@@ -102,8 +108,9 @@ FaultSchedule FaultSchedule::from_string(const std::string& yaml, const std::str
     for (const auto& line : errors) all += (all.empty() ? "" : "\n") + line;
     throw std::runtime_error(all);
   }
-  std::stable_sort(schedule.entries_.begin(), schedule.entries_.end(),
-                   [](const ScheduledCommand& a, const ScheduledCommand& b) { return a.at_s < b.at_s; });
+  std::stable_sort(
+      schedule.entries_.begin(), schedule.entries_.end(),
+      [](const ScheduledCommand& a, const ScheduledCommand& b) { return a.at_s < b.at_s; });
   return schedule;
 }
 

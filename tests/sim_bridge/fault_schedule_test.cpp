@@ -1,8 +1,8 @@
 #include "mtrf/sim_bridge/fault_schedule.hpp"
 
-#include <gtest/gtest.h>
-
 #include <string>
+
+#include <gtest/gtest.h>
 
 namespace mtrf::sim {
 namespace {
@@ -15,7 +15,8 @@ faults:
   - {at_s: 8.0, fault: frame_drop, value: 0.02, duration_s: 2.0}
   - {at_s: 5.0, fault: bus_off, target: fingers12, duration_s: 0.05}
   - {at_s: 9.0, clear: mocap_dropout}
-)", "test.yaml");
+)",
+                                               "test.yaml");
   ASSERT_EQ(s.size(), 3U);
   EXPECT_EQ(s.due(4.999), nullptr);
   const sim_command_t* first = s.due(5.0);
@@ -44,14 +45,21 @@ faults:
   - {at_s: 2, fault: frame_drop, value: 3}
   - {at_s: 3, fault: estop, colour: red}
   - {fault: estop}
-)", "faults.yaml");
+)",
+                               "faults.yaml");
     FAIL() << "accepted a broken schedule";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("faults.yaml: faults[0].at_s = -1: must be >= 0"), std::string::npos) << what;
-    EXPECT_NE(what.find("faults.yaml: faults[1].fault = lightning: unknown fault"), std::string::npos) << what;
-    EXPECT_NE(what.find("faults.yaml: faults[2]: sim_command_t.value = 3: must be in [0, 1]"), std::string::npos) << what;
-    EXPECT_NE(what.find("faults.yaml: faults[3].colour = red: unknown key"), std::string::npos) << what;
+    EXPECT_NE(what.find("faults.yaml: faults[0].at_s = -1: must be >= 0"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("faults.yaml: faults[1].fault = lightning: unknown fault"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("faults.yaml: faults[2]: sim_command_t.value = 3: must be in [0, 1]"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("faults.yaml: faults[3].colour = red: unknown key"), std::string::npos)
+        << what;
     EXPECT_NE(what.find("faults.yaml: faults[4].at_s = (missing)"), std::string::npos) << what;
   }
 }

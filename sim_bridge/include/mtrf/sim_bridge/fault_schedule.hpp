@@ -12,11 +12,11 @@
 // Every entry is validated at load like a received SIM_COMMAND; errors name the file, the key
 // path, the value and the rule.
 
-#include <mtrf/sim_command_t.hpp>
-
 #include <cstddef>
 #include <string>
 #include <vector>
+
+#include <mtrf/sim_command_t.hpp>
 
 namespace mtrf::sim {
 
