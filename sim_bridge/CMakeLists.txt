@@ -16,3 +16,9 @@ target_link_libraries(mtrf_sim_bridge
 add_executable(sim_bridge src/main.cpp)
 target_link_libraries(sim_bridge PRIVATE mtrf::sim_bridge mtrf::robot_bindings mtrf::lcmtypes CLI11::CLI11 mtrf::options)
 set_target_properties(sim_bridge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Offscreen rendering of a run from its LCM log (GLFW context; xvfb-run on headless machines).
+find_package(glfw3 REQUIRED)
+add_executable(sim_render tools/sim_render.cpp)
+target_link_libraries(sim_render PRIVATE mtrf::sim_bridge mtrf::robot_bindings mtrf::lcmtypes glfw CLI11::CLI11 mtrf::options)
+set_target_properties(sim_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

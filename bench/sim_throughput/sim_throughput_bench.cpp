@@ -27,7 +27,9 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 }  // namespace
 
@@ -53,7 +55,8 @@ int main(int argc, char** argv) {
       mjData* data = sim.data();
       const auto t0 = Clock::now();
       for (; data->time < sim_seconds; ++raw_steps) {
-        for (int a = 0; a < m->nu; ++a) data->ctrl[a] = data->qfrc_bias[m->jnt_dofadr[m->actuator_trnid[2 * a]]];
+        for (int a = 0; a < m->nu; ++a)
+          data->ctrl[a] = data->qfrc_bias[m->jnt_dofadr[m->actuator_trnid[2 * a]]];
         mj_step(m, data);
       }
       raw_s = seconds_since(t0);
@@ -70,7 +73,9 @@ int main(int argc, char** argv) {
       owned.push_back(std::move(s));
     }
     sim::FirmwareConfig fw_config;
-    for (const auto& j : d.joints) fw_config.motors.push_back(sim::MotorModel::for_joint(j.limits.torque_Nm, j.limits.temperature_max_C));
+    for (const auto& j : d.joints)
+      fw_config.motors.push_back(
+          sim::MotorModel::for_joint(j.limits.torque_Nm, j.limits.temperature_max_C));
     sim::VirtualFirmware firmware(layout, sim_ends, fw_config);
     rt::MjcfModel model(d.resolve_path(d.models.kinematics_mjcf), d);
     rt::MujocoGravity gravity(model);
@@ -103,7 +108,9 @@ int main(int argc, char** argv) {
     for (int64_t k = 0; k < cycles; ++k) {
       if (k % policy_every == 0) {  // the trivial host: a small sinusoid on every joint
         for (std::size_t j = 0; j < d.joints.size(); ++j) {
-          t.q_target_rad[j] = d.joints[j].home_rad + 0.05 * std::sin(0.1 * static_cast<double>(k / policy_every) + static_cast<double>(j));
+          t.q_target_rad[j] =
+              d.joints[j].home_rad +
+              0.05 * std::sin(0.1 * static_cast<double>(k / policy_every) + static_cast<double>(j));
         }
         t.action_seq = k;
         t.received_ns = now_ns;
@@ -114,9 +121,12 @@ int main(int argc, char** argv) {
     const double full_s = seconds_since(t0);
     const double raw_per_sim_s = raw_s / sim_seconds;
     const double full_per_sim_s = full_s / (static_cast<double>(cycles) * period_s);
-    std::printf("{\"scene\": \"%s\", \"raw_steps_per_s\": %.0f, \"policy_steps_per_s\": %.1f, \"cost_ratio\": %.2f, \"mode\": \"%s\"}\n",
-                scene, static_cast<double>(raw_steps) / raw_s, static_cast<double>(cycles / policy_every) / full_s,
-                full_per_sim_s / raw_per_sim_s, safety::to_string(controller.mode()));
+    std::printf(
+        "{\"scene\": \"%s\", \"raw_steps_per_s\": %.0f, \"policy_steps_per_s\": %.1f, "
+        "\"cost_ratio\": %.2f, \"mode\": \"%s\"}\n",
+        scene, static_cast<double>(raw_steps) / raw_s,
+        static_cast<double>(cycles / policy_every) / full_s, full_per_sim_s / raw_per_sim_s,
+        safety::to_string(controller.mode()));
   }
   return 0;
 }

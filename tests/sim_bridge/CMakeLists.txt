@@ -16,3 +16,11 @@ mtrf_add_gtest(sim_bridge_tests
   SOURCES mocap_emulator_test.cpp faulty_bus_test.cpp virtual_firmware_test.cpp fault_schedule_test.cpp
   LIBS mtrf::sim_bridge mtrf::robot_bindings
   LABELS unit)
+
+add_executable(sim_render_tests sim_render_test.cpp)
+target_link_libraries(sim_render_tests PRIVATE mtrf::lcmtypes mtrf::robot_bindings GTest::gtest GTest::gtest_main mtrf::options)
+target_compile_definitions(sim_render_tests PRIVATE MTRF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    MTRF_SIM_RENDER="$<TARGET_FILE:sim_render>")
+add_dependencies(sim_render_tests sim_render)
+add_test(NAME SimRender.RendersAFilmStripAndVideoFromAnLcmLog COMMAND sim_render_tests)
+set_tests_properties(SimRender.RendersAFilmStripAndVideoFromAnLcmLog PROPERTIES LABELS integration TIMEOUT 120)
