@@ -9,17 +9,17 @@
 //   xvfb-run -a sim_render --robot config/robots/dhand_sawyer.yaml
 //       --scene models/scenes/valve.xml --log runs/r1/lcm.log.00 --out runs/r1/render
 
-#include <CLI/CLI.hpp>
 #include <GLFW/glfw3.h>
-#include <lcm/lcm-cpp.hpp>
-#include <mujoco/mujoco.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
+#include <lcm/lcm-cpp.hpp>
+#include <mujoco/mujoco.h>
 
 #include "mtrf/msg/channels.hpp"
 #include "mtrf/msg/receive.hpp"
@@ -35,7 +35,8 @@ void write_ppm(const std::string& path, const std::vector<unsigned char>& rgb, i
   std::ofstream out(path, std::ios::binary);
   out << "P6\n" << w << " " << h << "\n255\n";
   for (int y = h - 1; y >= 0; --y) {  // OpenGL rows are bottom-up
-    out.write(reinterpret_cast<const char*>(rgb.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w) * 3),
+    out.write(reinterpret_cast<const char*>(rgb.data() + static_cast<std::size_t>(y) *
+                                                             static_cast<std::size_t>(w) * 3),
               static_cast<std::streamsize>(w) * 3);
   }
 }
@@ -46,9 +47,13 @@ int run(int argc, char** argv) {
   double every_s = 1.0;
   int max_frames = 12;
   bool mp4 = false;
-  app.add_option("--robot", robot_path, "robot description YAML")->required()->check(CLI::ExistingFile);
+  app.add_option("--robot", robot_path, "robot description YAML")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--scene", scene_path, "MJCF scene")->required()->check(CLI::ExistingFile);
-  app.add_option("--log", log_path, "LCM log of the run (lcm-logger)")->required()->check(CLI::ExistingFile);
+  app.add_option("--log", log_path, "LCM log of the run (lcm-logger)")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output folder")->required();
   app.add_option("--every", every_s, "seconds of log between frames");
   app.add_option("--max-frames", max_frames, "frames in the strip at most");
@@ -62,12 +67,15 @@ int run(int argc, char** argv) {
   mjData* data = sim.data();
   const int camera = mj_name2id(m, mjOBJ_CAMERA, "scene_camera");
   const int object = mj_name2id(m, mjOBJ_BODY, "object");
-  const int object_qpos = object >= 0 && m->body_jntnum[object] > 0 ? m->jnt_qposadr[m->body_jntadr[object]] : -1;
+  const int object_qpos =
+      object >= 0 && m->body_jntnum[object] > 0 ? m->jnt_qposadr[m->body_jntadr[object]] : -1;
 
-  if (glfwInit() != GLFW_TRUE) throw std::runtime_error("cannot initialise GLFW (no display? run under xvfb-run -a)");
+  if (glfwInit() != GLFW_TRUE)
+    throw std::runtime_error("cannot initialise GLFW (no display? run under xvfb-run -a)");
   glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
   GLFWwindow* window = glfwCreateWindow(64, 64, "sim_render", nullptr, nullptr);
-  if (window == nullptr) throw std::runtime_error("cannot create an OpenGL context (no display? run under xvfb-run -a)");
+  if (window == nullptr)
+    throw std::runtime_error("cannot create an OpenGL context (no display? run under xvfb-run -a)");
   glfwMakeContextCurrent(window);
   mjvCamera cam;
   mjvOption opt;
@@ -85,7 +93,8 @@ int run(int argc, char** argv) {
     cam.fixedcamid = camera;
   }
   const mjrRect viewport = {0, 0, con.offWidth, con.offHeight};
-  std::vector<unsigned char> rgb(static_cast<std::size_t>(viewport.width) * static_cast<std::size_t>(viewport.height) * 3);
+  std::vector<unsigned char> rgb(static_cast<std::size_t>(viewport.width) *
+                                 static_cast<std::size_t>(viewport.height) * 3);
 
   fs::create_directories(out_dir);
   lcm::LogFile log(log_path, "r");
@@ -95,17 +104,22 @@ int run(int argc, char** argv) {
   int64_t first_us = -1, next_us = 0;
   int frames = 0;
   bool have_state = false;
-  for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr && frames < max_frames; e = log.readNextEvent()) {
+  for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr && frames < max_frames;
+       e = log.readNextEvent()) {
     if (e->channel == state_channel) {
       mtrf::joint_state_t s;
-      if (!mtrf::msg::decode_and_validate(e->data, static_cast<std::size_t>(e->datalen), layout, s)) continue;
+      if (!mtrf::msg::decode_and_validate(e->data, static_cast<std::size_t>(e->datalen), layout, s))
+        continue;
       for (std::size_t j = 0; j < d.joints.size(); ++j) {
         data->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, d.joints[j].name.c_str())]] = s.q[j];
       }
       have_state = true;
     } else if (e->channel == mocap_channel && object_qpos >= 0) {
       mtrf::mocap_t mo;
-      if (!mtrf::msg::decode_and_validate(e->data, static_cast<std::size_t>(e->datalen), layout, mo) || mo.valid == 0) continue;
+      if (!mtrf::msg::decode_and_validate(e->data, static_cast<std::size_t>(e->datalen), layout,
+                                          mo) ||
+          mo.valid == 0)
+        continue;
       for (int i = 0; i < 3; ++i) data->qpos[object_qpos + i] = mo.pos[i];
       for (int i = 0; i < 4; ++i) data->qpos[object_qpos + 3 + i] = mo.quat[i];
     } else {
@@ -126,17 +140,22 @@ int run(int argc, char** argv) {
   mjv_freeScene(&scn);
   glfwDestroyWindow(window);
   glfwTerminate();
-  if (frames == 0) throw std::runtime_error(log_path + ": no " + state_channel + " messages to render");
+  if (frames == 0)
+    throw std::runtime_error(log_path + ": no " + state_channel + " messages to render");
 
   const std::string frames_glob = (fs::path(out_dir) / "frame_%04d.ppm").string();
   const std::string strip = (fs::path(out_dir) / "strip.png").string();
   const std::string tile = "tile=" + std::to_string(frames) + "x1";
-  const std::string strip_cmd = "ffmpeg -loglevel error -y -i '" + frames_glob + "' -vf 'scale=320:-1," + tile + "' -frames:v 1 '" + strip + "'";
-  if (std::system(strip_cmd.c_str()) != 0) throw std::runtime_error("ffmpeg failed to write " + strip);
+  const std::string strip_cmd = "ffmpeg -loglevel error -y -i '" + frames_glob +
+                                "' -vf 'scale=320:-1," + tile + "' -frames:v 1 '" + strip + "'";
+  if (std::system(strip_cmd.c_str()) != 0)
+    throw std::runtime_error("ffmpeg failed to write " + strip);
   if (mp4) {
     const std::string video = (fs::path(out_dir) / "run.mp4").string();
-    const std::string mp4_cmd = "ffmpeg -loglevel error -y -framerate 4 -i '" + frames_glob + "' -pix_fmt yuv420p '" + video + "'";
-    if (std::system(mp4_cmd.c_str()) != 0) throw std::runtime_error("ffmpeg failed to write " + video);
+    const std::string mp4_cmd = "ffmpeg -loglevel error -y -framerate 4 -i '" + frames_glob +
+                                "' -pix_fmt yuv420p '" + video + "'";
+    if (std::system(mp4_cmd.c_str()) != 0)
+      throw std::runtime_error("ffmpeg failed to write " + video);
   }
   std::printf("sim_render: %d frames, %s\n", frames, strip.c_str());
   return 0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -29,6 +30,8 @@ class Host {
   explicit Host(const robot::Description& d)
       : d_(d), layout_(robot::to_message_layout(d)), lcm_(kUrl) {
     lcm_.subscribe(msg::channel(d.id, msg::kChannelControllerStatus), &Host::on_status, this);
+    lcm_.subscribe(msg::channel(d.id, msg::kChannelState), &Host::on_state, this)
+        ->setQueueCapacity(1000);
     lcm_.subscribe(msg::channel(d.id, msg::kChannelObservation), &Host::on_obs, this);
     lcm_.subscribe(msg::channel(d.id, msg::kChannelSafetyEvent), &Host::on_event, this)
         ->setQueueCapacity(1000);
@@ -76,6 +79,12 @@ class Host {
   }
   std::optional<controller_status_t> status;
   std::vector<std::string> events;  // safety_event_t.detail with the mode change, in arrival order
+  // Worst limit excess seen in any joint_state_t: measured torque over the joint's torque limit
+  // (N·m) and measured position beyond its hard range (rad), with the joint that did it.
+  double worst_torque_excess_Nm = 0, worst_position_excess_rad = 0;
+  std::string worst_joint;
+  int64_t states = 0;
+  std::string state_rejected;  // why the newest refused joint_state_t was refused
   std::optional<observation_t> obs;
   int64_t obs_count = 0;
 
@@ -91,6 +100,29 @@ class Host {
                                  e)) {
       events.push_back(e.detail + " (" + std::to_string(e.mode_before) + "->" +
                        std::to_string(e.mode_after) + ")");
+    }
+  }
+  void on_state(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    joint_state_t s;
+    if (msg::Verdict v = msg::decode_and_validate(
+            rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, s);
+        !v) {
+      state_rejected = v.reason();
+      return;
+    }
+    ++states;
+    for (std::size_t j = 0; j < d_.joints.size(); ++j) {
+      const auto& l = d_.joints[j].limits;
+      const double tau = std::abs(s.tau[j]) - l.torque_Nm;
+      const double pos = std::max(s.q[j] - l.position_max_rad, l.position_min_rad - s.q[j]);
+      if (tau > worst_torque_excess_Nm) {
+        worst_torque_excess_Nm = tau;
+        worst_joint = d_.joints[j].name;
+      }
+      if (pos > worst_position_excess_rad) {
+        worst_position_excess_rad = pos;
+        worst_joint = d_.joints[j].name;
+      }
     }
   }
   void on_obs(const lcm::ReceiveBuffer* rbuf, const std::string&) {

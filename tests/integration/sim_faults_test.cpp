@@ -43,6 +43,15 @@ class SimFaults : public ::testing::Test {
         log_path("faults_ctrl"));
     ASSERT_TRUE(wait_mode(C::MODE_IDLE, 30s)) << ctrl->log();
   }
+  void TearDown() override {
+    if (!host) return;
+    // No fault may make the robot exceed a limit (DESIGN.md §6): the measured torque stays
+    // within each joint's torque limit and the measured position within its hard range (1 mrad
+    // of MuJoCo joint-limit compliance allowed), in every STATE the controller published.
+    EXPECT_GT(host->states, 0) << host->state_rejected;
+    EXPECT_LE(host->worst_torque_excess_Nm, 0.0) << host->worst_joint;
+    EXPECT_LE(host->worst_position_excess_rad, 1e-3) << host->worst_joint;
+  }
   bool wait_mode(int8_t mode, std::chrono::milliseconds timeout) {
     return host->spin_until([&] { return host->status && host->status->mode == mode; }, timeout);
   }
@@ -144,6 +153,15 @@ TEST_F(SimFaults, MocapDropoutMarksTheObjectInvalidThenValidAgain) {
   EXPECT_EQ(host->status->mode, C::MODE_IDLE) << "stale mocap does not move or fault the robot";
   host->sim(S::VERB_CLEAR_FAULT, S::FAULT_MOCAP_DROPOUT, "", 0, 0);
   ASSERT_TRUE(host->spin_until([&] { return host->obs && host->obs->object_valid == 1; }, 10s));
+}
+
+TEST_F(SimFaults, CorruptedRepliesAreRefusedAndTheControllerFaultsOnMissingReplies) {
+  // Every reply on the bus arrives with a flipped bit: the rolling counter and field checks refuse
+  // the frames (protocol §6.3), so replies are missing and the controller faults.
+  const int64_t cycles = cycles_to_fault(S::FAULT_FRAME_CORRUPT, "fingers34", 1.0, 0);
+  ASSERT_GE(cycles, 0) << ctrl->log();
+  EXPECT_LE(cycles, 60);
+  recover(S::FAULT_FRAME_CORRUPT, "fingers34");
 }
 
 TEST_F(SimFaults, RareFrameLossIsRiddenThroughWithoutAFault) {

@@ -2,16 +2,16 @@
 // motion (written here with lcm::LogFile), rendered under a virtual X server, gives one frame per
 // --every seconds, frames that differ from each other (the arm moved), a strip.png and a run.mp4.
 
-#include <gtest/gtest.h>
-#include <lcm/lcm-cpp.hpp>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <unistd.h>
 #include <vector>
+
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
 
 #include "mtrf/msg/channels.hpp"
 #include "mtrf/msg/joint_state.hpp"
@@ -29,7 +29,8 @@ std::vector<char> read(const fs::path& p) {
 }
 
 TEST(SimRender, RendersAFilmStripAndVideoFromAnLcmLog) {
-  if (std::system("command -v xvfb-run >/dev/null 2>&1 && command -v ffmpeg >/dev/null 2>&1") != 0) {
+  if (std::system("command -v xvfb-run >/dev/null 2>&1 && command -v ffmpeg >/dev/null 2>&1") !=
+      0) {
     GTEST_SKIP() << "xvfb-run or ffmpeg missing: run scripts/setup";
   }
   const std::string root = MTRF_SOURCE_DIR;
@@ -59,10 +60,14 @@ TEST(SimRender, RendersAFilmStripAndVideoFromAnLcmLog) {
     }
   }
   const fs::path out = dir / "render";
-  const std::string cmd = std::string("xvfb-run -a ") + MTRF_SIM_RENDER + " --robot " + d.source_path + " --scene " +
-                          root + "/models/scenes/valve.xml --log " + log_path.string() + " --out " + out.string() +
-                          " --every 1 --mp4 > " + (dir / "render.log").string() + " 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << [&] { auto l = read(dir / "render.log"); return std::string(l.begin(), l.end()); }();
+  const std::string cmd = std::string("xvfb-run -a ") + MTRF_SIM_RENDER + " --robot " +
+                          d.source_path + " --scene " + root + "/models/scenes/valve.xml --log " +
+                          log_path.string() + " --out " + out.string() + " --every 1 --mp4 > " +
+                          (dir / "render.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << [&] {
+    auto l = read(dir / "render.log");
+    return std::string(l.begin(), l.end());
+  }();
   const auto f0 = read(out / "frame_0000.ppm");
   const auto f3 = read(out / "frame_0003.ppm");
   ASSERT_GT(f0.size(), 100'000U) << "a 640x480 RGB frame";
