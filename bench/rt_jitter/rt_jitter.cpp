@@ -49,14 +49,8 @@ int main(int argc, char** argv) {
       for (hw::Bus* b : sim_ends)
         got = b->wait_rt(std::chrono::milliseconds(5)) == hw::WaitResult::kReady || got;
       if (!got) continue;
-      rig.firmware->receive_rt(t);
-      rig.firmware->torques_rt(rig.q.data(), rig.qd.data(), t, rig.tau.data());
-      for (std::size_t j = 0; j < rig.n; ++j) {
-        rig.qd[j] += 1e-3 * (rig.tau[j] - rig.damping[j] * rig.qd[j]) / rig.inertia[j];
-        rig.q[j] += 1e-3 * rig.qd[j];
-      }
-      rig.firmware->reply_rt(rig.q.data(), rig.qd.data(), rig.tau.data(), false);
-      t += 1e-3;
+      rig.plant_period(t);
+      t += rig.config.period_s;
     }
   });
 

@@ -7,16 +7,11 @@
 
 #include "mtrf/hw/budget.hpp"
 #include "mtrf/msg/channels.hpp"
+#include "mtrf/msg/utime.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 
 namespace mtrf::rt {
 namespace {
-
-int64_t wall_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 safety::WorkspaceBox box_of(const robot::Description& d) {
   const double lo[3] = {d.workspace.min_m[0], d.workspace.min_m[1], d.workspace.min_m[2]};
@@ -96,7 +91,7 @@ void Comms::on_action(const lcm::ReceiveBuffer* rbuf, const std::string& /*chann
     e.reaction = safety::Reaction::Clamp;
     e.mode_before = e.mode_after = state_.mode;
     e.active = clamped;
-    publish_event(e, wall_utime());
+    publish_event(e, msg::utime_now());
     workspace_clamped_ = clamped;
   }
   if (!arm_joints_.empty()) {
@@ -166,13 +161,13 @@ void Comms::collect() {
   CycleSample s;
   while (channels_->samples.pop(s)) stats_.add(s);
   safety::Event e;
-  const int64_t utime = wall_utime();
+  const int64_t utime = msg::utime_now();
   while (channels_->events.pop(e)) publish_event(e, utime);
 }
 
 void Comms::publish_status(int64_t now_ns) {
   if (!have_state_) return;
-  const int64_t utime = wall_utime();
+  const int64_t utime = msg::utime_now();
   const std::size_t n = d_->joints.size();
   joint_state_.utime = utime;
   joint_state_.seq = seq_state_++;
@@ -247,7 +242,7 @@ void Comms::publish_status(int64_t now_ns) {
 void Comms::publish_observation(int64_t now_ns) {
   if (!have_state_) return;
   const std::size_t n = d_->joints.size();
-  obs_.utime = wall_utime();
+  obs_.utime = msg::utime_now();
   obs_.seq = seq_obs_++;
   obs_.session_id = state_.session_id;
   obs_.step = step_++;

@@ -111,7 +111,6 @@ void Controller::reseed_from_measured_rt() {
   }
   limiter_.reset();
   hard_.reset_history_rt();
-  seeded_ = true;
 }
 
 void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
@@ -185,8 +184,8 @@ void Controller::apply_commands_rt(int64_t now_ns) {
     // reset_fault needs the measured state inside every hard limit and no motor fault now.
     // Latched motor faults (COMMAND_TIMEOUT after a fault's damping, ...) are cleared by the
     // reset itself, so only the measured state and fresh replies count here.
-    bool inside =
-        startup_ == Startup::Running && hard_.inside_rt(q_.data(), qd_.data(), temperature_.data());
+    bool inside = request_.verb == safety::Verb::ResetFault && startup_ == Startup::Running &&
+                  hard_.inside_rt(q_.data(), qd_.data(), temperature_.data());
     for (std::size_t j = 0; j < n_ && inside; ++j) inside = replied_[j];
     const safety::Mode before = modes_.mode();
     const bool starting =

@@ -50,7 +50,11 @@ MjcfModel::~MjcfModel() {
 }
 
 Kinematics::Kinematics(const MjcfModel& model, const robot::Description& d, IkSettings settings)
-    : model_(&model), data_(mj_makeData(model.model())), settings_(settings) {
+    : model_(&model),
+      data_(mj_makeData(model.model())),
+      settings_(settings),
+      jacp_(static_cast<std::size_t>(3 * model.model()->nv)),
+      jacr_(static_cast<std::size_t>(3 * model.model()->nv)) {
   for (int j : d.arm_joints()) {
     arm_.push_back(j);
     const auto& l = d.joints[static_cast<std::size_t>(j)].limits;
@@ -82,8 +86,6 @@ IkResult Kinematics::solve(const Pose& target, double* q_rad) {
   const mjModel* m = model_->model();
   const int s = model_->ee_site();
   const auto n_arm = static_cast<Eigen::Index>(arm_.size());
-  std::vector<mjtNum> jacp(static_cast<std::size_t>(3 * m->nv)),
-      jacr(static_cast<std::size_t>(3 * m->nv));
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n_arm);
   IkResult r;
   for (r.iterations = 0; r.iterations <= settings_.max_iterations; ++r.iterations) {
@@ -108,14 +110,14 @@ IkResult Kinematics::solve(const Pose& target, double* q_rad) {
       break;
     }
     if (r.iterations == settings_.max_iterations) break;
-    mj_jacSite(m, data_, jacp.data(), jacr.data(), s);
+    mj_jacSite(m, data_, jacp_.data(), jacr_.data(), s);
     for (Eigen::Index c = 0; c < n_arm; ++c) {
       const int dof = model_->dof_adr(static_cast<std::size_t>(arm_[static_cast<std::size_t>(c)]));
       for (int i = 0; i < 3; ++i) {
         const std::size_t at = static_cast<std::size_t>(i) * static_cast<std::size_t>(m->nv) +
                                static_cast<std::size_t>(dof);
-        J(i, c) = jacp[at];
-        J(3 + i, c) = jacr[at];
+        J(i, c) = jacp_[at];
+        J(3 + i, c) = jacr_[at];
       }
     }
     // Damped least squares: dq = J^T (J J^T + lambda^2 I)^-1 e.

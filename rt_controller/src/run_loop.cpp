@@ -9,10 +9,6 @@
 namespace mtrf::rt {
 namespace {
 
-int64_t monotonic_ns() {
-  return monotonic_now_ns();
-}
-
 float us(int64_t ns) {
   return static_cast<float>(static_cast<double>(ns) / 1000.0);
 }
@@ -46,7 +42,7 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
         (options.max_cycles < 0 || cycles.load(std::memory_order_relaxed) < options.max_cycles)) {
       const DeadlineClock::Tick tick = clock.wait_rt();
       controller.step_rt(tick.wake_ns, lateness);
-      const int64_t end = monotonic_ns();
+      const int64_t end = monotonic_now_ns();
       CycleSample s;
       s.cycle = cycles.fetch_add(1, std::memory_order_relaxed) + 1;
       s.period_us = us(tick.wake_ns - previous_wake);
@@ -71,12 +67,12 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
   // Comms side on this thread, paced by the wall clock.
   const int64_t status_ns = 1'000'000'000LL / d.rates.status_hz;
   const int64_t policy_ns = 1'000'000'000LL / d.rates.policy_hz;
-  int64_t next_status = monotonic_ns() + status_ns;
-  int64_t next_policy = monotonic_ns() + policy_ns;
+  int64_t next_status = monotonic_now_ns() + status_ns;
+  int64_t next_policy = monotonic_now_ns() + policy_ns;
   while (!rt_done.load()) {
-    comms.wait_inbound(1, monotonic_ns());
+    comms.wait_inbound(1, monotonic_now_ns());
     comms.collect();
-    const int64_t now = monotonic_ns();
+    const int64_t now = monotonic_now_ns();
     if (now >= next_status) {
       comms.publish_status(now);
       next_status += status_ns;
@@ -88,7 +84,7 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
   }
   rt.join();
   comms.collect();
-  comms.publish_status(monotonic_ns());
+  comms.publish_status(monotonic_now_ns());
   result.cycles = cycles.load();
   result.message = rt_message;
   if (rt_status.load() == -1) {

@@ -26,6 +26,7 @@
 #include "mtrf/hw/open_bus.hpp"
 #include "mtrf/msg/channels.hpp"
 #include "mtrf/msg/receive.hpp"
+#include "mtrf/msg/utime.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
 #include "mtrf/sim_bridge/fault_schedule.hpp"
@@ -40,12 +41,6 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int /*signal*/) {
   g_stop.store(true);
-}
-
-int64_t wall_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
 }
 
 mtrf::sim::FirmwareConfig firmware_config(const mtrf::robot::Description& d) {
@@ -201,10 +196,10 @@ int run(int argc, char** argv) {
     ++cycle;
     if (has_object && cycle % mocap_every == 0 && !commands.mocap_dropout()) {
       sim.body_pose("object", object);
-      mocap.capture(object, sim.time_s(), wall_utime());
+      mocap.capture(object, sim.time_s(), mtrf::msg::utime_now());
     }
     while (auto m = mocap.due(sim.time_s())) {
-      m->utime = wall_utime();
+      m->utime = mtrf::msg::utime_now();
       lcm.publish(mocap_channel, &*m);
     }
   }

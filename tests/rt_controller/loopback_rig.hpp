@@ -67,12 +67,17 @@ class LoopbackRig {
     last_step_ns =
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
             .count();
-    const double t = static_cast<double>(now_ns) * 1e-9;
-    firmware->receive_rt(t);
+    plant_period(static_cast<double>(now_ns) * 1e-9);
+    now_ns += static_cast<int64_t>(std::llround(config.period_s * 1e9));
+  }
+  // The plant's half of a period starting at t_s: the firmware takes the commands, the joints
+  // move one period under its torques (4 substeps), the firmware answers (unless silenced).
+  void plant_period(double t_s) {
+    firmware->receive_rt(t_s);
     constexpr int kSubsteps = 4;
     const double h = config.period_s / kSubsteps;
     for (int k = 0; k < kSubsteps; ++k) {
-      firmware->torques_rt(q.data(), qd.data(), t + k * h, tau.data());
+      firmware->torques_rt(q.data(), qd.data(), t_s + k * h, tau.data());
       if (plant_gravity != nullptr) plant_gravity->gravity_rt(q.data(), gravity_Nm.data());
       for (std::size_t j = 0; j < n; ++j) {
         const double g =
@@ -85,7 +90,6 @@ class LoopbackRig {
     }
     firmware->heat_rt(tau.data(), config.period_s);
     if (replying) firmware->reply_rt(q.data(), qd.data(), tau.data(), false);
-    now_ns += static_cast<int64_t>(std::llround(config.period_s * 1e9));
   }
   void run_for(double seconds) {
     const auto cycles = static_cast<int64_t>(std::llround(seconds / config.period_s));

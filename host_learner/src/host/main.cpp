@@ -20,6 +20,7 @@
 #include "mtrf/host/recenter_task.hpp"
 #include "mtrf/host/robot_env.hpp"
 #include "mtrf/msg/channels.hpp"
+#include "mtrf/msg/utime.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
 #include "mtrf/sac/sac_config.hpp"
@@ -29,12 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using mtrf::host::RecenterTask;
-
-int64_t wall_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 struct TrainOptions {
   std::string robot_path, run_dir, lcm_url, key_path, sac_config;
@@ -77,7 +72,7 @@ int train(const TrainOptions& o) {
   mtrf::host::RobotEnv env(layout, env_config);
   RecenterTask task(layout, {});
   // Session ids must increase across restarts of the host: derive one from the wall clock.
-  const int64_t session = o.session > 0 ? o.session : wall_utime() / 1'000'000;
+  const int64_t session = o.session > 0 ? o.session : mtrf::msg::utime_now() / 1'000'000;
   env.start_session(session);
   std::fprintf(stderr, "host_learner: session %lld on %s, %s at step %lld, target %lld steps\n",
                static_cast<long long>(session), d.id.c_str(), resumed ? "resumed" : "started",
@@ -121,7 +116,7 @@ int train(const TrainOptions& o) {
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - phase_start).count();
       phase_start = std::chrono::steady_clock::now();
-      stats.utime = wall_utime();
+      stats.utime = mtrf::msg::utime_now();
       ++stats.seq;
       stats.env_step = learner.env_steps();
       stats.steps_per_s = seconds > 0 ? phase / seconds : 0.0;

@@ -2,15 +2,10 @@
 
 #include "mtrf/msg/channels.hpp"
 #include "mtrf/msg/receive.hpp"
+#include "mtrf/msg/utime.hpp"
 
 namespace mtrf::host {
 namespace {
-
-int64_t wall_utime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 const char* mode_name(int8_t mode) {
   static const char* kNames[] = {"INIT", "IDLE", "RUNNING", "HOLD", "SAFE_IDLE", "FAULT"};
@@ -57,7 +52,7 @@ void RobotEnv::spin_until(Pred pred, const char* waiting_for) {
 
 void RobotEnv::command(int8_t verb) {
   command_t c = msg::make_command(verb, session_);
-  c.utime = wall_utime();
+  c.utime = msg::utime_now();
   c.seq = command_seq_++;
   msg::sign(c, config_.key);
   lcm_.publish(msg::channel(config_.robot_id, msg::kChannelCommand), &c);
@@ -104,7 +99,7 @@ const observation_t& RobotEnv::next_observation() {
 }
 
 void RobotEnv::send_action(const observation_t& obs, action_t action) {
-  action.utime = wall_utime();
+  action.utime = msg::utime_now();
   action.seq = action_seq_++;
   action.session_id = session_;
   action.obs_step = obs.step;

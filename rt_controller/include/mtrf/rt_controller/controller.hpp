@@ -164,7 +164,6 @@ class Controller {
 
   Startup startup_ = Startup::Listening;
   int startup_cycles_ = 0;
-  bool seeded_ = false;  // setpoint seeded from measured positions
   safety::Mode last_mode_ = safety::Mode::Init;
 
   std::vector<hw::JointReply> replies_;

@@ -86,6 +86,7 @@ class Kinematics {
   IkSettings settings_;
   std::vector<int> arm_;  // description indices of the arm joints
   std::vector<double> lo_, hi_;
+  std::vector<mjtNum> jacp_, jacr_;  // site Jacobians, 3 x nv each, reused by every solve()
 };
 
 class MujocoGravity final : public GravityModel {
