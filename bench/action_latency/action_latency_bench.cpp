@@ -39,15 +39,13 @@
 #include "mtrf/rt_controller/kinematic_model.hpp"
 #include "mtrf/rt_controller/rt_setup.hpp"
 
+#include "../common/percentile.hpp"
+
 namespace {
 
 using namespace mtrf;
 
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size()))) - 1;
-  return v[std::min(i, v.size() - 1)];
-}
+using mtrf::bench::percentile;
 
 template <class Msg>
 void publish(lcm::LCM& lcm, const std::string& channel, const Msg& m) {

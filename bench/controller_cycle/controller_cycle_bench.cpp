@@ -20,15 +20,9 @@
 #include "mtrf/rt_controller/kinematic_model.hpp"
 #include "mtrf/rt_controller/rt_setup.hpp"
 
-namespace {
+#include "../common/percentile.hpp"
 
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size()))) - 1;
-  return v[std::min(i, v.size() - 1)];
-}
-
-}  // namespace
+using mtrf::bench::percentile;
 
 int main(int argc, char** argv) {
   using namespace mtrf;

@@ -18,6 +18,8 @@
 
 #include "mtrf/hw/shm_bus.hpp"
 
+#include "../common/percentile.hpp"
+
 namespace {
 
 using namespace mtrf::hw;
@@ -47,10 +49,7 @@ int echo(const std::string& n) {
   }
 }
 
-double percentile(std::vector<double>& v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
-}
+using mtrf::bench::percentile;
 
 void lockstep(const char* bench, std::uint8_t len, long round_trips) {
   const std::string n = name(bench);

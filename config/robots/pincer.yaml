@@ -5,7 +5,12 @@
 # is kind hand (n_hand = 1), because the IK site does not depend on it: only action_t's
 # hand_q_target[0] can command the opening. It stays the last joint, in its own action group.
 # Schema: docs/robot_description.md. Ranges, limits and gains are plausible choices for a
-# tabletop planar robot with small servos (the paper gives none).
+# tabletop planar robot with small servos (the paper gives none). The acceleration and jerk limits
+# are high enough for a policy step's 1 cm site move to happen mostly within its 100 ms (a
+# jerk-limited 0.03 rad move at 800 rad/s^3 takes ~0.1 s): random actions correlate 0.35 with
+# their own step's site motion and 0.30 with the next's. At the first values (a quarter of the
+# acceleration, a tenth of the jerk) it was 0.01 and 0.23: a move took 2-3 policy steps, and the
+# policy could not tell what its action did (the observation also carries the joint velocities).
 
 name: pincer
 id: pincer0
@@ -58,8 +63,8 @@ joints:
       position_max_rad: 2.6
       soft_margin_rad: 0.05
       velocity_rad_s: 2.0
-      acceleration_rad_s2: 8.0
-      jerk_rad_s3: 80.0
+      acceleration_rad_s2: 32.0
+      jerk_rad_s3: 800.0
       torque_Nm: 6.0
       torque_rate_Nm_s: 60.0
       temperature_max_C: 70.0
@@ -73,12 +78,16 @@ joints:
     node_id: 2
     home_rad: 1.0
     limits:
-      position_min_rad: -2.6
+      # Elbow bent one way only (soft range 0.2..2.55 rad): the arm keeps one IK branch and never
+      # reaches the straight-arm singularity, where the policy's site deltas moved nothing (seen
+      # in training: elbow at 0, the site stuck 5 cm short of a block at the rim). Costs 2 mm of
+      # reach: the wrist axis 0.328 m from the shoulder at most instead of 0.330 m.
+      position_min_rad: 0.1
       position_max_rad: 2.6
-      soft_margin_rad: 0.05
+      soft_margin_rad: 0.1
       velocity_rad_s: 2.5
-      acceleration_rad_s2: 10.0
-      jerk_rad_s3: 100.0
+      acceleration_rad_s2: 40.0
+      jerk_rad_s3: 1000.0
       torque_Nm: 4.0
       torque_rate_Nm_s: 40.0
       temperature_max_C: 70.0
@@ -96,8 +105,8 @@ joints:
       position_max_rad: 2.0
       soft_margin_rad: 0.05
       velocity_rad_s: 3.0
-      acceleration_rad_s2: 12.0
-      jerk_rad_s3: 120.0
+      acceleration_rad_s2: 48.0
+      jerk_rad_s3: 1200.0
       torque_Nm: 2.0
       torque_rate_Nm_s: 20.0
       temperature_max_C: 70.0
@@ -115,8 +124,8 @@ joints:
       position_max_rad: 0.8   # fully open
       soft_margin_rad: 0.02
       velocity_rad_s: 3.0
-      acceleration_rad_s2: 20.0
-      jerk_rad_s3: 200.0
+      acceleration_rad_s2: 80.0
+      jerk_rad_s3: 2000.0
       torque_Nm: 1.0
       torque_rate_Nm_s: 20.0
       temperature_max_C: 70.0

@@ -60,7 +60,7 @@
         <joint class="pincer_link" name="shoulder" range="-2.6 2.6"/>
         <geom class="pincer_link" name="pincer_l1_geom" fromto="0 0 0 0.18 0 0" size="0.015" mass="0.3"/>
         <body name="pincer_l2" pos="0.18 0 0">
-          <joint class="pincer_link" name="elbow" range="-2.6 2.6"/>
+          <joint class="pincer_link" name="elbow" range="0.1 2.6"/>
           <geom class="pincer_link" name="pincer_l2_geom" fromto="0 0 0 0.15 0 0" size="0.013" mass="0.2"/>
           <body name="pincer_l3" pos="0.15 0 0">
             <joint class="pincer_link" name="wrist" range="-2.0 2.0" armature="0.005" damping="0.1"/>

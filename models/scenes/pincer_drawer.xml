@@ -50,6 +50,12 @@
     <geom class="pd_static" name="wall_front" type="box" pos="0.46 0 0.1" size="0.01 0.40 0.1"/>
     <geom class="pd_static" name="wall_left" type="box" pos="0.03 0.39 0.1" size="0.43 0.01 0.1"/>
     <geom class="pd_static" name="wall_right" type="box" pos="0.03 -0.39 0.1" size="0.43 0.01 0.1"/>
+    <!-- Collar round the robot's base, 0.04 m high (the block's height; the links pass over it,
+         the fingers do not): a block pushed toward the base stops with its centre >= 0.14 m out.
+         Nearer in, the pincer cannot point at it (the elbow's stop keeps the wrist >= 0.093 m
+         from the shoulder), and reset-free training left it there for good (docs/training.md
+         "Pincer"). -->
+    <geom class="pd_static" name="base_collar" type="cylinder" pos="0 0 0.02" size="0.12 0.02"/>
     <!-- Corner cuts: inner face at distance d from the base along the diagonal (d + 0.01 to the
          box centre), long enough to meet both walls. -->
     <geom class="pd_static" name="wall_corner_back_left" type="box" pos="-0.2546 0.2546 0.1"

@@ -13,6 +13,17 @@
 namespace mtrf::rt {
 namespace {
 
+// safety::Mode goes on the wire by a cast (safety/types.hpp): the values must stay the
+// controller_status_t.MODE_* constants.
+using S = controller_status_t;
+static_assert(static_cast<int8_t>(safety::Mode::Init) == S::MODE_INIT &&
+              static_cast<int8_t>(safety::Mode::Idle) == S::MODE_IDLE &&
+              static_cast<int8_t>(safety::Mode::Running) == S::MODE_RUNNING &&
+              static_cast<int8_t>(safety::Mode::Hold) == S::MODE_HOLD &&
+              static_cast<int8_t>(safety::Mode::SafeIdle) == S::MODE_SAFE_IDLE &&
+              static_cast<int8_t>(safety::Mode::Fault) == S::MODE_FAULT &&
+              static_cast<int8_t>(safety::Mode::Recovering) == S::MODE_RECOVERING);
+
 safety::WorkspaceBox box_of(const robot::Description& d) {
   const double lo[3] = {d.workspace.min_m[0], d.workspace.min_m[1], d.workspace.min_m[2]};
   const double hi[3] = {d.workspace.max_m[0], d.workspace.max_m[1], d.workspace.max_m[2]};

@@ -14,6 +14,10 @@ std::vector<safety::JointLimits> limits_of(const ControllerConfig& c) {
   return out;
 }
 
+// Reply fault bits that mean the motor is not applying our commands (docs/can_protocol.md §7).
+constexpr uint8_t kBadMotorBits =
+    hw::protocol::fault::kLatchedMask | hw::protocol::fault::kDisabled;
+
 int64_t to_ns(double s) {
   return static_cast<int64_t>(std::llround(s * 1e9));
 }
@@ -43,6 +47,16 @@ ControllerConfig checked(ControllerConfig c, const JointBus& bus) {
       throw std::invalid_argument(at + "gains must be >= 0");
     }
   }
+  if (!(c.recovery_limit_scale > 0 && c.recovery_limit_scale <= 1)) {
+    throw std::invalid_argument("Controller: recovery_limit_scale " +
+                                std::to_string(c.recovery_limit_scale) + " must be in (0, 1]");
+  }
+  if (!(c.recovery_timeout_s > 0) || !(c.recovery_start_velocity_max_rad_s >= 0) ||
+      c.startup_enable_timeout_cycles < 100) {
+    throw std::invalid_argument(
+        "Controller: recovery_timeout_s must be > 0, recovery_start_velocity_max_rad_s >= 0 and "
+        "startup_enable_timeout_cycles >= 100 (ENABLE is repeated every 100 cycles)");
+  }
   return c;
 }
 
@@ -70,6 +84,8 @@ Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gra
       replied_(new bool[n_]()),
       ever_replied_(new bool[n_]()),
       enable_acked_(new bool[n_]()),
+      acked_before_read_(new bool[n_]()),
+      clean_after_ack_(new bool[n_]()),
       q_(n_, 0.0),
       qd_(n_, 0.0),
       tau_measured_(n_, 0.0),
@@ -86,11 +102,15 @@ Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gra
                           config_.workspace_max_m[2]};
     workspace_ = std::make_unique<safety::WorkspaceBox>(lo, hi);
   }
+  set_limiter_scale_rt(1.0);
+}
+
+void Controller::set_limiter_scale_rt(double scale) {
   for (std::size_t j = 0; j < n_; ++j) {
     const JointConfig& jc = config_.joints[j];
-    lim_in_.max_velocity[j] = jc.limits.velocity_rad_s;
-    lim_in_.max_acceleration[j] = jc.acceleration_rad_s2;
-    lim_in_.max_jerk[j] = jc.jerk_rad_s3;
+    lim_in_.max_velocity[j] = scale * jc.limits.velocity_rad_s;
+    lim_in_.max_acceleration[j] = scale * jc.acceleration_rad_s2;
+    lim_in_.max_jerk[j] = scale * jc.jerk_rad_s3;
   }
 }
 
@@ -115,9 +135,9 @@ void Controller::reseed_from_measured_rt() {
 
 void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
   std::fill(replied_.get(), replied_.get() + n_, false);
+  std::copy(enable_acked_.get(), enable_acked_.get() + n_, acked_before_read_.get());
   bus_->read_rt(replies_, std::span<bool>(replied_.get(), n_),
                 std::span<bool>(enable_acked_.get(), n_));
-  bool all_seen = true;
   for (std::size_t j = 0; j < n_; ++j) {
     if (replied_[j]) {
       const hw::JointReply& r = replies_[j];
@@ -128,37 +148,13 @@ void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
       motor_faults_[j] = r.faults;
       ever_replied_[j] = true;
     }
-    all_seen = all_seen && ever_replied_[j];
   }
-
-  switch (startup_) {
-    case Startup::Listening:
-      // Protocol §8: listen with zero commands until every joint answered, then enable.
-      if (all_seen && ++startup_cycles_ >= config_.startup_listen_cycles) {
-        bus_->broadcast_rt(hw::protocol::Verb::kEnable);
-        startup_ = Startup::Enabling;
-        startup_cycles_ = 0;
-      }
-      return;
-    case Startup::Enabling: {
-      bool all_enabled = true;
-      for (std::size_t j = 0; j < n_; ++j) all_enabled = all_enabled && enable_acked_[j];
-      if (all_enabled) {
-        reseed_from_measured_rt();
-        startup_ = Startup::Running;
-      } else if (++startup_cycles_ % 100 == 0) {
-        bus_->broadcast_rt(hw::protocol::Verb::kEnable);  // lost acks: ask again every 100 cycles
-      }
-      return;
-    }
-    case Startup::Running: break;
-  }
+  if (step_startup_rt()) return;
 
   safety::Event e;
   if (reply_watchdog_.on_cycle_rt(replied_.get(), e) >= 0) fault_rt(e);
   for (std::size_t j = 0; j < n_; ++j) {
-    constexpr uint8_t kBad = hw::protocol::fault::kLatchedMask | hw::protocol::fault::kDisabled;
-    if ((motor_faults_[j] & kBad) != 0) {
+    if ((motor_faults_[j] & kBadMotorBits) != 0) {
       e = safety::Event{};
       e.code = safety::FaultCode::MotorFault;
       e.joint = static_cast<int32_t>(j);
@@ -179,21 +175,102 @@ void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
   }
 }
 
+void Controller::begin_enabling_rt() {
+  std::fill(enable_acked_.get(), enable_acked_.get() + n_, false);
+  std::fill(clean_after_ack_.get(), clean_after_ack_.get() + n_, false);
+  bus_->broadcast_rt(hw::protocol::Verb::kEnable);
+  startup_ = Startup::Enabling;
+  startup_cycles_ = 0;
+}
+
+bool Controller::step_startup_rt() {
+  switch (startup_) {
+    case Startup::Listening: {
+      // Protocol §8: listen with zero commands until every joint answered, then enable.
+      bool all_seen = true;
+      for (std::size_t j = 0; j < n_; ++j) all_seen = all_seen && ever_replied_[j];
+      if (all_seen && ++startup_cycles_ >= config_.startup_listen_cycles) begin_enabling_rt();
+      return true;
+    }
+    case Startup::Enabling: {
+      // An ENABLE ack alone is not enough: a reply already on its way (or decoded in the same
+      // read as the ack) may still carry the latched bits of before. Replies on a bus arrive in
+      // order, so a reply decoded in a read after the one that brought a joint's ack was sent
+      // after that joint enabled: its fault bits say whether the motor applies commands now.
+      bool all_clean = true;
+      int first_unclean = -1;
+      for (std::size_t j = 0; j < n_; ++j) {
+        if (acked_before_read_[j] && replied_[j])
+          clean_after_ack_[j] = (motor_faults_[j] & kBadMotorBits) == 0;
+        if (!clean_after_ack_[j] && first_unclean < 0) first_unclean = static_cast<int>(j);
+        all_clean = all_clean && clean_after_ack_[j];
+      }
+      if (all_clean) {
+        reseed_from_measured_rt();
+        startup_ = Startup::Running;
+        return true;  // the first normal cycle is the next one, on this cycle's seeded targets
+      }
+      if (++startup_cycles_ >= config_.startup_enable_timeout_cycles) {
+        const auto j = static_cast<std::size_t>(first_unclean);
+        safety::Event e;
+        e.joint = first_unclean;
+        if ((motor_faults_[j] & kBadMotorBits) != 0) {
+          e.code = safety::FaultCode::MotorFault;  // the motor keeps reporting a fault
+          e.measured = motor_faults_[j];
+        } else {
+          e.code = safety::FaultCode::ReplyTimeout;  // no ack, or no reply after it
+          e.measured = startup_cycles_;
+          e.limit = config_.startup_enable_timeout_cycles;
+        }
+        fault_rt(e);
+        startup_ = Startup::Failed;
+      } else if (startup_cycles_ % 100 == 0) {
+        bus_->broadcast_rt(hw::protocol::Verb::kEnable);  // lost acks or re-latched: ask again
+      }
+      return true;
+    }
+    case Startup::Failed: return true;
+    case Startup::Running: return false;
+  }
+  return true;
+}
+
+void Controller::update_model_rt() {
+  // Kinematics of the measured q in every mode (the FAULT reset check needs the EE too).
+  if (startup_ == Startup::Listening) return;
+  gravity_->gravity_rt(q_.data(), tau_g_.data());
+  ee_valid_ = gravity_->ee_position_rt(ee_m_);
+}
+
+safety::ResetCheck Controller::reset_check_rt() const {
+  if (startup_ == Startup::Listening) return safety::ResetCheck::Outside;
+  bool inside = hard_.inside_rt(q_.data(), qd_.data(), temperature_.data());
+  for (std::size_t j = 0; j < n_ && inside; ++j) inside = replied_[j];
+  if (!inside) return safety::ResetCheck::Outside;
+  if (!workspace_ || !ee_valid_ || workspace_->contains_rt(ee_m_, config_.workspace_fault_margin_m))
+    return safety::ResetCheck::Inside;
+  for (std::size_t j = 0; j < n_; ++j) {
+    if (!(std::abs(qd_[j]) <= config_.recovery_start_velocity_max_rad_s))
+      return safety::ResetCheck::Outside;  // still falling: reset_fault once still
+  }
+  return safety::ResetCheck::WorkspaceOnly;
+}
+
 void Controller::apply_commands_rt(int64_t now_ns) {
   while (channels_->commands.pop(request_)) {
-    // reset_fault needs the measured state inside every hard limit and no motor fault now.
-    // Latched motor faults (COMMAND_TIMEOUT after a fault's damping, ...) are cleared by the
-    // reset itself, so only the measured state and fresh replies count here.
-    bool inside = request_.verb == safety::Verb::ResetFault && startup_ == Startup::Running &&
-                  hard_.inside_rt(q_.data(), qd_.data(), temperature_.data());
-    for (std::size_t j = 0; j < n_ && inside; ++j) inside = replied_[j];
+    // reset_fault needs the measured state inside every hard limit (fresh replies from every
+    // joint) and the EE inside the box, or, for a workspace-only FAULT, joints inside and still
+    // (RECOVERING). Latched motor faults (COMMAND_TIMEOUT after a fault's damping, ...) are
+    // cleared by the reset itself (ENABLE), so only the measured state counts here.
+    const safety::ResetCheck check =
+        request_.verb == safety::Verb::ResetFault ? reset_check_rt() : safety::ResetCheck::Outside;
     const safety::Mode before = modes_.mode();
     const bool starting =
         request_.verb == safety::Verb::StartSession || request_.verb == safety::Verb::Resume;
     const safety::CommandResult r =
         starting && startup_ != Startup::Running
             ? safety::CommandResult::RefusedMode  // motors not enabled yet
-            : modes_.command_rt(request_.verb, request_.session_id, inside, events_);
+            : modes_.command_rt(request_.verb, request_.session_id, check, events_);
     last_command_result_ = static_cast<int64_t>(r);
     if (r != safety::CommandResult::Accepted) {
       ++commands_refused_;
@@ -206,11 +283,8 @@ void Controller::apply_commands_rt(int64_t now_ns) {
     if (request_.verb == safety::Verb::ResetFault && before == safety::Mode::Fault) {
       // Motors may have latched COMMAND_TIMEOUT or other faults: ENABLE clears those whose cause
       // is gone (protocol §8); the targets are re-seeded from the measured state once every
-      // joint acknowledged, exactly as at start-up, so nothing jumps.
-      std::fill(enable_acked_.get(), enable_acked_.get() + n_, false);
-      bus_->broadcast_rt(hw::protocol::Verb::kEnable);
-      startup_ = Startup::Enabling;
-      startup_cycles_ = 0;
+      // joint acknowledged and replied clean, exactly as at start-up, so nothing jumps.
+      begin_enabling_rt();
     }
   }
 }
@@ -250,13 +324,23 @@ void Controller::choose_limiter_target_rt() {
         std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), hold_target_.begin());
       }
     }
+    if (mode == safety::Mode::Recovering) {
+      set_limiter_scale_rt(config_.recovery_limit_scale);
+      recovery_cycles_ = 0;
+    } else if (last_mode_ == safety::Mode::Recovering) {
+      set_limiter_scale_rt(1.0);  // faulted during the move
+    }
     last_mode_ = mode;
   }
   if (startup_ != Startup::Running || mode == safety::Mode::Fault) return;
 
   for (std::size_t j = 0; j < n_; ++j) {
+    // RECOVERING brings the arm home (the box is the arm's) and holds the hand where the reset
+    // found it: fingers driven home against contact that let go would snap.
+    const bool homing =
+        mode == safety::Mode::Init || (mode == safety::Mode::Recovering && config_.joints[j].arm);
     lim_in_.target_position[j] = mode == safety::Mode::Running ? action_target_[j]
-                                 : mode == safety::Mode::Init  ? config_.joints[j].home_rad
+                                 : homing                      ? config_.joints[j].home_rad
                                                                : hold_target_[j];
   }
   const LimiterResult r = limiter_.update_rt(lim_in_, lim_out_);
@@ -272,6 +356,7 @@ void Controller::choose_limiter_target_rt() {
   lim_in_.current_velocity = lim_out_.new_velocity;
   lim_in_.current_acceleration = lim_out_.new_acceleration;
 
+  if (mode == safety::Mode::Recovering) step_recovery_rt(r);
   if (mode == safety::Mode::Init && r == LimiterResult::Finished) {
     bool home = true;
     for (std::size_t j = 0; j < n_ && home; ++j) {
@@ -283,6 +368,31 @@ void Controller::choose_limiter_target_rt() {
       for (std::size_t j = 0; j < n_; ++j) hold_target_[j] = config_.joints[j].home_rad;
       last_mode_ = modes_.mode();
     }
+  }
+}
+
+void Controller::step_recovery_rt(LimiterResult r) {
+  // Arrived: the setpoint reached home, the measured EE is back where the workspace rule does
+  // not fault (inside the box grown by its margin) and the robot is still. Not "every joint at
+  // home": contact (an object, the table) may hold a finger or the wrist off its home, and IDLE
+  // then holds the measured q instead of pressing on.
+  bool arrived = r == LimiterResult::Finished && ee_valid_ && workspace_ &&
+                 workspace_->contains_rt(ee_m_, config_.workspace_fault_margin_m);
+  for (std::size_t j = 0; j < n_ && arrived; ++j)
+    arrived = std::abs(qd_[j]) <= config_.recovery_start_velocity_max_rad_s;
+  if (arrived) {
+    modes_.recovery_done_rt(events_);
+    reseed_from_measured_rt();  // IDLE as after any reset: targets at the measured q
+    set_limiter_scale_rt(1.0);
+    last_mode_ = modes_.mode();
+    return;
+  }
+  if (++recovery_cycles_ * config_.period_s > config_.recovery_timeout_s) {
+    safety::Event e;
+    e.code = safety::FaultCode::Workspace;
+    e.measured = ee_valid_ && workspace_ ? workspace_->outside_by_rt(ee_m_) : 0.0;
+    e.limit = 0.0;  // recovery did not bring the EE inside the box in time
+    fault_rt(e);
   }
 }
 
@@ -301,13 +411,12 @@ void Controller::compute_torques_rt() {
     for (std::size_t j = 0; j < n_; ++j) tau_[j] = -config_.joints[j].kd_Nm_s_per_rad * qd_[j];
     reseed_from_measured_rt();
   } else {
-    gravity_->gravity_rt(q_.data(), tau_g_.data());
-    double ee[3];
-    if (workspace_ && gravity_->ee_position_rt(ee) &&
-        !workspace_->contains_rt(ee, config_.workspace_fault_margin_m)) {
+    // RECOVERING is the way back into the box: its own deadline replaces the box check.
+    if (workspace_ && ee_valid_ && mode != safety::Mode::Recovering &&
+        !workspace_->contains_rt(ee_m_, config_.workspace_fault_margin_m)) {
       safety::Event e;
       e.code = safety::FaultCode::Workspace;
-      e.measured = ee[0];
+      e.measured = workspace_->outside_by_rt(ee_m_);
       e.limit = config_.workspace_fault_margin_m;
       fault_rt(e);  // takes effect from the next cycle's torques (this one still holds the pose)
     }
@@ -334,6 +443,7 @@ void Controller::flush_events_rt() {
 void Controller::step_rt(int64_t now_ns, int64_t lateness_ns) noexcept {
   events_.clear_rt();
   read_and_check_rt(now_ns, lateness_ns);
+  update_model_rt();
   apply_commands_rt(now_ns);
   apply_targets_rt(now_ns);
   choose_limiter_target_rt();

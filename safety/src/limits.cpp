@@ -197,4 +197,13 @@ bool WorkspaceBox::contains_rt(const double* p_m, double margin_m) const {
   return true;
 }
 
+double WorkspaceBox::outside_by_rt(const double* p_m) const {
+  double worst = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(p_m[i])) return HUGE_VAL;
+    worst = std::max({worst, min_m_[i] - p_m[i], p_m[i] - max_m_[i]});
+  }
+  return worst;
+}
+
 }  // namespace mtrf::safety

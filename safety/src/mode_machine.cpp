@@ -28,7 +28,19 @@ void ModeMachine::homing_done_rt(EventList& events) {
   if (mode_ == Mode::Init) transition_rt(Mode::Idle, FaultCode::None, Reaction::None, events);
 }
 
-CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, bool state_within_limits,
+void ModeMachine::recovery_done_rt(EventList& events) {
+  if (mode_ != Mode::Recovering) return;
+  Event e;
+  e.code = FaultCode::Workspace;
+  e.reaction = Reaction::None;
+  e.mode_before = mode_;
+  e.mode_after = Mode::Idle;
+  e.active = false;  // the measured EE is back inside the box
+  mode_ = Mode::Idle;
+  events.push_rt(e);
+}
+
+CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, ResetCheck reset_check,
                                       EventList& events) {
   switch (verb) {
     case Verb::StartSession:
@@ -57,10 +69,16 @@ CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, bool state_
 
     case Verb::ResetFault:
       if (mode_ != Mode::Fault) return CommandResult::RefusedMode;
-      if (!state_within_limits) return CommandResult::RefusedOutsideLimits;
+      if (reset_check == ResetCheck::Outside) return CommandResult::RefusedOutsideLimits;
+      // The recovery move is for the workspace fault alone: any other latched cause (even one
+      // that has gone) is the operator's to judge before the arm moves by itself.
+      if (reset_check == ResetCheck::WorkspaceOnly &&
+          fault_bits_ != fault_bit(FaultCode::Workspace))
+        return CommandResult::RefusedOutsideLimits;
       fault_bits_ = 0;
       session_id_ = 0;
-      transition_rt(Mode::Idle, FaultCode::None, Reaction::None, events);
+      transition_rt(reset_check == ResetCheck::Inside ? Mode::Idle : Mode::Recovering,
+                    FaultCode::None, Reaction::None, events);
       return CommandResult::Accepted;
 
     case Verb::Estop: {

@@ -10,6 +10,7 @@ const char* to_string(Mode mode) {
     case Mode::Hold: return "HOLD";
     case Mode::SafeIdle: return "SAFE_IDLE";
     case Mode::Fault: return "FAULT";
+    case Mode::Recovering: return "RECOVERING";
   }
   return "UNKNOWN";
 }

@@ -53,7 +53,7 @@ TEST_F(PincerFamilyTest, ThreeTasksInACycleWithFillDrawerForward) {
             (std::vector<std::string>{"grasp", "fill_drawer", "pull_open"}));
   EXPECT_EQ(family_->forward_task(), task("fill_drawer"));
   for (int t = 0; t < 3; ++t) EXPECT_FALSE(family_->is_perturbation(t));
-  EXPECT_EQ(family_->obs_dim(), 20);
+  EXPECT_EQ(family_->obs_dim(), 24);
   EXPECT_EQ(family_->act_dim(), 4);
   EXPECT_EQ(family_->robot_file(), "config/robots/pincer.yaml");
   EXPECT_EQ(family_->scene_file(), "models/scenes/pincer_drawer.xml");
@@ -62,31 +62,34 @@ TEST_F(PincerFamilyTest, ThreeTasksInACycleWithFillDrawerForward) {
   EXPECT_TRUE(family_->graph().has_edge(task("pull_open"), task("grasp")));
 }
 
-TEST_F(PincerFamilyTest, GraspRewardsReachAlignmentAndClosingNearTheBlock) {
-  // Pincer pointing +x (yaw 0), the grasp point 0.015 m ahead of the site on the block, closed
-  // to 0.2 rad: -0.5 * 0.2 + 10.
+TEST_F(PincerFamilyTest, GraspRewardsReachArrivingOpenAndClosingOnTheBlock) {
+  // pincer.yaml: reach 10 /m, alignment off, 5 /rad for the opening below approach_opening
+  // 0.5 rad (paid near = within 0.015 m, charged farther), bonus 10. Pincer pointing +x (yaw 0), the grasp point 0.015 m ahead
+  // of the site on the block, closed to 0.2 rad: -5 * (0.2 - 0.5) + 10.
   const TaskState held = at({0.1, 0.2}, {0.085, 0.2}, 0.2, 0);
-  EXPECT_NEAR(family_->reward(task("grasp"), held), 9.9, 1e-12);
+  EXPECT_NEAR(family_->reward(task("grasp"), held), 11.5, 1e-12);
   EXPECT_TRUE(family_->success(task("grasp"), held));
   // Site on the block centre: the grasp point 1.5 cm beyond it, not within 1.5 cm: no success.
   EXPECT_FALSE(family_->success(task("grasp"), at({0.1, 0.2}, {0.1, 0.2}, 0.2, 0)));
   EXPECT_TRUE(family_->success(task("grasp"), at({0.1, 0.2}, {0.09, 0.2}, 0.2, 0)));
-  // Grasp point 5 cm short, on the axis (beyond close_near_m 0.04): only -0.05.
+  // Grasp point 5 cm short at 0.4 rad: -10 * 0.05 - 5 * (0.5 - 0.4) for arriving less than open.
   const TaskState away = at({0.1, 0.2}, {0.035, 0.2}, 0.4, 0);
-  EXPECT_NEAR(family_->reward(task("grasp"), away), -0.05, 1e-12);
+  EXPECT_NEAR(family_->reward(task("grasp"), away), -1.0, 1e-12);
   EXPECT_FALSE(family_->success(task("grasp"), away));
-  // 3 cm beside the axis: -0.03 (distance) - 0.03 (alignment) - 0.5 * 0.4 (within 4 cm).
-  EXPECT_NEAR(family_->reward(task("grasp"), at({0.1, 0.2}, {0.085, 0.17}, 0.4, 0)), -0.26, 1e-12);
-  // At the block but open: -0.5 * 0.4, no success.
-  EXPECT_NEAR(family_->reward(task("grasp"), at({0.1, 0.2}, {0.085, 0.2}, 0.4, 0)), -0.2, 1e-12);
-  EXPECT_FALSE(family_->success(task("grasp"), at({0.1, 0.2}, {0.085, 0.2}, 0.4, 0)));
+  // Arriving wide open costs nothing beyond the distance: 3 cm beside the axis at 0.7 rad.
+  EXPECT_NEAR(family_->reward(task("grasp"), at({0.1, 0.2}, {0.085, 0.17}, 0.7, 0)), -0.3, 1e-12);
+  // At the block, wide open: entering the near zone open costs nothing; no success.
+  EXPECT_NEAR(family_->reward(task("grasp"), at({0.1, 0.2}, {0.085, 0.2}, 0.7, 0)), 0.0, 1e-12);
+  EXPECT_FALSE(family_->success(task("grasp"), at({0.1, 0.2}, {0.085, 0.2}, 0.7, 0)));
+  // Closing there pays at once, before the success threshold (0.3 rad): 0.4 rad gives +0.5.
+  EXPECT_NEAR(family_->reward(task("grasp"), at({0.1, 0.2}, {0.085, 0.2}, 0.4, 0)), 0.5, 1e-12);
 }
 
 TEST_F(PincerFamilyTest, GraspPointFollowsThePincerYaw) {
   // Pincer pointing +y (yaw pi/2): the grasp point is 0.015 m in +y of the site.
   TaskState s = at({0.1, 0.2}, {0.1, 0.185}, 0.2, 0);
   s.wrist_rot_x_rad = M_PI / 2;
-  EXPECT_NEAR(family_->reward(task("grasp"), s), 9.9, 1e-12);
+  EXPECT_NEAR(family_->reward(task("grasp"), s), 11.5, 1e-12);
   EXPECT_TRUE(family_->success(task("grasp"), s));
   s.wrist_rot_x_rad = 0;  // pointing +x: grasp point (0.115, 0.185), the block 1.5 cm across
   EXPECT_FALSE(family_->success(task("grasp"), s));
@@ -98,9 +101,9 @@ TEST_F(PincerFamilyTest, FillDrawerWantsTheBlockInTheClosedDrawer) {
   EXPECT_TRUE(family_->success(task("fill_drawer"), done));
   // Against the back wall (u = 0.04 m: the interior is 0.12 m deep, the block 0.04 m): inside.
   EXPECT_TRUE(family_->success(task("fill_drawer"), at(drawer_xy(0.04, 0.0), {0, 0}, 0.2, 0.005)));
-  // Block 0.1 m short along the drawer's axis, drawer 5 cm open: -0.1 - 0.05.
+  // Block 0.1 m short along the drawer's axis, drawer 5 cm open: -10 * 0.1 - 10 * 0.05.
   const TaskState open = at(drawer_xy(-0.1, 0.0), {0.1, -0.20}, 0.2, 0.05);
-  EXPECT_NEAR(family_->reward(task("fill_drawer"), open), -0.15, 1e-12);
+  EXPECT_NEAR(family_->reward(task("fill_drawer"), open), -1.5, 1e-12);
   EXPECT_FALSE(family_->success(task("fill_drawer"), open));
   // Block inside but the drawer 2 cm open (> 1 cm tolerance).
   EXPECT_FALSE(family_->success(task("fill_drawer"), at({0.33, -0.06}, {0, 0}, 0.2, 0.02)));
@@ -108,13 +111,13 @@ TEST_F(PincerFamilyTest, FillDrawerWantsTheBlockInTheClosedDrawer) {
 
 TEST_F(PincerFamilyTest, PullOpenRewardsTheOpeningAndReachingTheHandle) {
   // Hand on the knob handle ((u, v) = (-0.12, -0.08) in the drawer frame, moved 0.13 m along
-  // -u), 13 cm open: 5 * 0.13 + 10.
+  // -u), 13 cm open: 50 * 0.13 + 10.
   const TaskState open = at({0.2, 0.2}, drawer_xy(-0.12, -0.08, 0.13), 0.2, 0.13);
-  EXPECT_NEAR(family_->reward(task("pull_open"), open), 10.65, 1e-12);
+  EXPECT_NEAR(family_->reward(task("pull_open"), open), 16.5, 1e-12);
   EXPECT_TRUE(family_->success(task("pull_open"), open));
   // Closed drawer, hand 0.1 m in front of the handle (along -u).
   const TaskState closed = at({0.2, 0.2}, drawer_xy(-0.22, -0.08), 0.2, 0.0);
-  EXPECT_NEAR(family_->reward(task("pull_open"), closed), -0.1, 1e-12);
+  EXPECT_NEAR(family_->reward(task("pull_open"), closed), -1.0, 1e-12);
   EXPECT_FALSE(family_->success(task("pull_open"), closed));
 }
 
@@ -156,7 +159,7 @@ observation_t pincer_observation() {
   observation_t obs{};
   obs.n_joints = 4;
   obs.q = {0.0, 1.0, -0.5, 0.3};
-  obs.qd.assign(4, 0.0);
+  obs.qd = {0.1, -0.2, 0.3, -0.4};
   obs.ee_pos[0] = 0.3;
   obs.ee_pos[1] = 0.1;
   obs.ee_pos[2] = 0.045;
@@ -180,6 +183,8 @@ TEST_F(PincerFamilyTest, StateReadsTheDrawerFromSceneBodiesAndTheOpeningFromTheL
   EXPECT_NEAR(s.wrist_rot_x_rad, 0.5, 1e-12);
   // The opening first, then shoulder, elbow, wrist.
   EXPECT_EQ(s.hand_q_rad, (std::vector<double>{0.3, 0.0, 1.0, -0.5}));
+  // The velocities in the observation's joint order (shoulder, elbow, wrist, pincer).
+  EXPECT_EQ(s.joint_qd_rad_s, (std::vector<double>{0.1, -0.2, 0.3, -0.4}));
   EXPECT_NEAR(s.hand_pos_m[0], 0.3, 1e-12);
   EXPECT_NEAR(s.obj_pos_m[1], 0.28, 1e-12);
   EXPECT_TRUE(s.object_valid);
@@ -201,17 +206,27 @@ TEST_F(PincerFamilyTest, ActionMovesInThePlaneAtTheMeasuredHeight) {
   EXPECT_NEAR(r.ee_pos_target[0], 0.305, 1e-12);
   EXPECT_NEAR(r.ee_pos_target[1], 0.095, 1e-12);
   EXPECT_NEAR(r.ee_pos_target[2], 0.045, 1e-12);
-  // Yaw 0.5 + 0.05 (a[3] clipped to 1) about world z.
-  EXPECT_NEAR(r.ee_quat_target[0], std::cos(0.275), 1e-12);
-  EXPECT_NEAR(r.ee_quat_target[3], std::sin(0.275), 1e-12);
+  // grasp aims at the block (aim_rate_rad 0.2): it lies at 3 pi / 4 from the site (0.3, 0.1),
+  // the pincer points at 0.5, so the yaw turns by the most, +0.2, whatever a[3] says.
+  EXPECT_NEAR(r.ee_quat_target[0], std::cos(0.35), 1e-12);
+  EXPECT_NEAR(r.ee_quat_target[3], std::sin(0.35), 1e-12);
   EXPECT_NEAR(r.ee_quat_target[1], 0.0, 1e-12);
   EXPECT_EQ(r.enable_mask, 0b11);
+  // Within 3 cm of the site the block is between the fingers: the yaw holds.
+  observation_t near = obs;
+  near.object_pos[0] = 0.32;
+  near.object_pos[1] = 0.11;
+  EXPECT_NEAR(family_->action(task("grasp"), near, a, 0).ee_quat_target[3], std::sin(0.25), 1e-12);
+  // The other tasks take the policy's yaw: 0.5 + 0.05 (a[3] clipped to 1) about world z.
+  const action_t fill = family_->action(task("fill_drawer"), obs, a, 0);
+  EXPECT_NEAR(fill.ee_quat_target[0], std::cos(0.275), 1e-12);
+  EXPECT_NEAR(fill.ee_quat_target[3], std::sin(0.275), 1e-12);
 }
 
 TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
   TaskState s = at({0.1, 0.2}, {0.0, 0.1}, 0.3, 0.05);
   s.hand_q_rad = {0.3, 0.1, 1.2, -0.4};
-  std::vector<float> f(20);
+  std::vector<float> f(24);
   family_->features(s, f);
   EXPECT_FLOAT_EQ(f[0], 0.1F);
   EXPECT_FLOAT_EQ(f[10], 0.3F);
@@ -223,6 +238,11 @@ TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
   EXPECT_FLOAT_EQ(f[17], 0.1F);  // shoulder, elbow, wrist
   EXPECT_FLOAT_EQ(f[18], 1.2F);
   EXPECT_FLOAT_EQ(f[19], -0.4F);
+  for (int i = 20; i < 24; ++i) EXPECT_FLOAT_EQ(f[i], 0.0F) << "no velocities in the state";
+  s.joint_qd_rad_s = {0.5, -0.25, 1.0, 2.0};  // shoulder, elbow, wrist, pincer (observation order)
+  family_->features(s, f);
+  EXPECT_FLOAT_EQ(f[20], 0.5F);
+  EXPECT_FLOAT_EQ(f[23], 2.0F);
   // A state with the opening only (as from a CSV row) has no arm joints to observe.
   s.hand_q_rad = {0.3};
   EXPECT_THROW(family_->features(s, f), FamilyError);

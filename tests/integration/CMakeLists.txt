@@ -95,6 +95,13 @@ mtrf_add_process_test(controller_kill_limp_tests controller_kill_limp_test.cpp
   "integration;fault" 120)
 target_link_libraries(controller_kill_limp_tests PRIVATE mujoco::mujoco)
 
+# A workspace FAULT (arm swung out of the box) resets into RECOVERING: a slow move home, then
+# IDLE and a new session (docs/safety.md "Workspace recovery").
+mtrf_add_process_test(workspace_recovery_tests workspace_recovery_test.cpp
+  WorkspaceRecovery.AWorkspaceFaultResetsIntoASlowMoveHomeThenIdleAndANewSessionRuns
+  "integration;fault" 300)
+target_link_libraries(workspace_recovery_tests PRIVATE mujoco::mujoco)
+
 # scripts/reproduce --quick regenerates the results and performance tables and plots (issue 9).
 add_test(NAME Reproduce.QuickRegeneratesEveryTableAndPlot
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh)

@@ -13,7 +13,7 @@
 // maps to (the gate checks shape/validation, then the tag, then session, then seq); no joint moves
 // more than kNoMotionRad from where it was held; the controller stays RUNNING with no fault bit
 // and runs its 1 kHz cycle with few overruns (the timing watchdogs are widened for this VM:
-// robot_file_with_wide_timing says why).
+// robot_file.hpp's robot_file_with_wide_timing says why).
 //
 // Pacing: ACTION's LCM queue holds one message (latest value wins, comms.hpp), so a burst would
 // be dropped by LCM before the gate sees it, and not counted. The test therefore sends one bad
@@ -39,8 +39,8 @@
 #include <limits>
 #include <optional>
 #include <random>
-#include <sstream>
 #include <sched.h>
+#include <sstream>
 #include <string>
 #include <sys/stat.h>
 #include <thread>
@@ -58,6 +58,7 @@
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
 #include "process.hpp"
+#include "robot_file.hpp"
 
 namespace mtrf {
 namespace {
@@ -434,34 +435,6 @@ class BadTraffic {
   std::vector<double> hand_home_;
 };
 
-// The robot file this test runs with: the repository's dhand_sawyer.yaml with the timing
-// watchdogs widened, everything else (limits, gate, authentication) unchanged. This VM has no
-// PREEMPT_RT and its two vCPUs are shared: cyclictest (-m -p80 -i1000) measures wake-ups up to
-// 17 ms late at times, which trips the default rules (one overrun > 5 periods, 5 missing replies,
-// the 25 ms motor watchdog) with FAULT, as it should on a robot. That reaction is tested in
-// sim_faults_test; here it would only hide what this test is about, the gate. A copy in
-// <dir>/config/robots/ with <dir>/models linked to the repository's keeps the models paths valid.
-std::string robot_file_with_wide_timing(const std::string& root, const std::filesystem::path& dir) {
-  std::ostringstream buffer;
-  buffer << std::ifstream(root + "/config/robots/dhand_sawyer.yaml").rdbuf();
-  std::string text = buffer.str();
-  const std::pair<const char*, const char*> widen[] = {
-      {"reply_missing_cycles: 5", "reply_missing_cycles: 60"},
-      {"overrun_consecutive_max: 20", "overrun_consecutive_max: 100"},
-      {"overrun_single_max_periods: 5", "overrun_single_max_periods: 60"},
-      {"motor_timeout_ms: 25", "motor_timeout_ms: 100"}};
-  for (const auto& [from, to] : widen) {
-    const std::size_t at = text.find(from);
-    if (at == std::string::npos) return "";  // the repository's file changed: the caller fails
-    text.replace(at, std::strlen(from), to);
-  }
-  std::filesystem::create_directories(dir / "config" / "robots");
-  std::filesystem::create_symlink(root + "/models", dir / "models");
-  const std::filesystem::path out = dir / "config" / "robots" / "dhand_sawyer.yaml";
-  std::ofstream(out) << text;
-  return out.string();
-}
-
 int64_t total(const int64_t (&c)[5]) {
   int64_t n = 0;
   for (int64_t x : c) n += x;
@@ -484,7 +457,10 @@ TEST(BadInput, ThousandsOfBadDatagramsAreRejectedByReasonNothingMovesNoDeadlineI
   if (!in_netns()) GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
   const std::string root = MTRF_SOURCE_DIR;
   KeyDir keys;
-  const std::string robot = robot_file_with_wide_timing(root, keys.dir / "rig");
+  // The timing watchdogs widened (robot_file.hpp says why), and the 25 ms motor watchdog too:
+  // a stall longer than that would latch the motors, which is not what this test is about.
+  const std::string robot = testing::robot_file_with_wide_timing(
+      root, keys.dir / "rig", {{"motor_timeout_ms: 25", "motor_timeout_ms: 100"}});
   ASSERT_FALSE(robot.empty()) << "dhand_sawyer.yaml's watchdogs changed: update this test";
   const robot::Description d = robot::load_description(robot);
   ASSERT_EQ(d.watchdogs.reply_missing_cycles, 60);
@@ -512,6 +488,9 @@ TEST(BadInput, ThousandsOfBadDatagramsAreRejectedByReasonNothingMovesNoDeadlineI
     std::printf("[ bad input] host SCHED_FIFO refused: %s\n", std::strerror(errno));
   ASSERT_TRUE(
       host.spin_until([&] { return host.status && host.status->mode == C::MODE_IDLE; }, 30s))
+      << (host.status ? "mode " + std::to_string(host.status->mode) + ", fault bits " +
+                            std::to_string(host.status->fault_bits) + "\n"
+                      : std::string("no status\n"))
       << ctrl.log() << sim.log();
   EXPECT_EQ(host.status->auth_enabled, 1) << "the status says authentication is on";
   EXPECT_NE(ctrl.log().find("authentication is ON"), std::string::npos) << ctrl.log();

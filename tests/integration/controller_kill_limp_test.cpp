@@ -10,8 +10,9 @@
 // last command at t = ..."): in the motors' clock (the sim's time), the latch comes no earlier
 // than 25 ms and within 25 ms + one physics step (1 ms: the watchdog is checked every step, the
 // resolution of the report). Then, once the limp robot lies still on its stops (RestWatch), a
-// restarted controller clears the latches (ENABLE) and reaches IDLE with no fault; no STATE
-// shows a joint beyond its hard range (1 mrad of stop compliance).
+// restarted controller clears the latches (ENABLE) and reaches IDLE with no fault and no
+// reset_fault, and a new session runs on it; no STATE shows a joint beyond its hard range
+// (1 mrad of stop compliance).
 //
 // Robust to this VM (no PREEMPT_RT, 2 shared vCPUs, wake-ups up to ~20 ms late): the deadline is
 // judged in sim time, which advances one period per sim cycle whatever the scheduling (a late
@@ -27,13 +28,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -47,6 +45,7 @@
 #include "mtrf/msg/utime.hpp"
 #include "mtrf/robot_description/loader.hpp"
 #include "process.hpp"
+#include "robot_file.hpp"
 
 namespace mtrf {
 namespace {
@@ -61,29 +60,13 @@ using C = controller_status_t;
 
 const std::string kRoot = MTRF_SOURCE_DIR;
 
-// dhand_sawyer.yaml with the watchdogs that are not under test widened (see the header); a copy
-// in <dir>/config/robots/ with <dir>/models linked to the repository's keeps the model paths.
+// dhand_sawyer.yaml with the watchdogs that are not under test widened (see the header): the
+// timing ones (robot_file.hpp) and the host's action timeouts; the motor watchdog keeps its 25 ms.
 std::string robot_file_for_kill_test(const fs::path& dir) {
-  std::ostringstream buffer;
-  buffer << std::ifstream(kRoot + "/config/robots/dhand_sawyer.yaml").rdbuf();
-  std::string text = buffer.str();
-  const std::pair<const char*, const char*> widen[] = {
-      {"action_hold_ms: 200", "action_hold_ms: 2000"},
-      {"action_safe_idle_ms: 2000", "action_safe_idle_ms: 10000"},
-      {"reply_missing_cycles: 5", "reply_missing_cycles: 60"},
-      {"overrun_consecutive_max: 20", "overrun_consecutive_max: 100"},
-      {"overrun_single_max_periods: 5", "overrun_single_max_periods: 60"}};
-  for (const auto& [from, to] : widen) {
-    const std::size_t at = text.find(from);
-    if (at == std::string::npos) return "";  // the repository's file changed: the caller fails
-    text.replace(at, std::strlen(from), to);
-  }
-  fs::remove_all(dir);
-  fs::create_directories(dir / "config" / "robots");
-  fs::create_symlink(kRoot + "/models", dir / "models");
-  const fs::path out = dir / "config" / "robots" / "dhand_sawyer.yaml";
-  std::ofstream(out) << text;
-  return out.string();
+  return testing::robot_file_with_wide_timing(
+      kRoot, dir,
+      {{"action_hold_ms: 200", "action_hold_ms: 2000"},
+       {"action_safe_idle_ms: 2000", "action_safe_idle_ms: 10000"}});
 }
 
 struct Latch {
@@ -311,26 +294,37 @@ TEST(ControllerKill, RealtimeMotorsGoLimpWithin25msOfTheLastCommandAndARestartRe
       30s))
       << "restarted controller: " << describe() << "\n"
       << ctrl->log();
-  // Under load (ctest -j2 on 2 vCPUs) the restarted controller has been seen to FAULT at its
-  // first RUNNING cycle on a reply still carrying the motor's latched COMMAND_TIMEOUT
-  // (motor_fault, then encoder_spike), 1 run in ~10. The documented way out is reset_fault once
-  // the robot is still (docs/safety.md); the test takes it, at most 3 times, and says so.
-  int resets = 0;
-  const int64_t motor_bits = (int64_t{1} << safety_event_t::CODE_MOTOR_FAULT) |
-                             (int64_t{1} << safety_event_t::CODE_ENCODER_SPIKE);
-  while (host.status->mode == C::MODE_FAULT && resets < 3) {
-    ASSERT_EQ(host.status->fault_bits & ~motor_bits, 0) << "restarted controller: " << describe();
-    ++resets;
-    host.command(command_t::VERB_RESET_FAULT, 0);
-    host.spin_until([&] { return host.status->mode == C::MODE_IDLE; }, 3s);
-  }
+  // No reset_fault: the restarted controller leaves start-up only on a clean reply from every
+  // motor after its ENABLE ack (docs/can_protocol.md §8), so a reply still carrying the latched
+  // COMMAND_TIMEOUT cannot fault it (it did, 1 run in ~10 under ctest -j2, before that rule).
   ASSERT_EQ(host.status->mode, C::MODE_IDLE) << "restarted controller: " << describe() << "\n"
                                              << ctrl->log();
   EXPECT_EQ(host.status->fault_bits, 0);
+  const double idle_s = std::chrono::duration<double>(Clock::now() - restart).count();
   std::printf(
       "[ kill limp] limp robot at rest %.1f s after the latches; restarted controller "
-      "IDLE after %.1f s (%d reset_fault needed)\n",
-      rest_s, std::chrono::duration<double>(Clock::now() - restart).count(), resets);
+      "IDLE after %.1f s, no reset_fault\n",
+      rest_s, idle_s);
+  // ... and a new session runs on it, without a fault, for half a second.
+  const int64_t session = 20;
+  host.command(command_t::VERB_START_SESSION, session);
+  ASSERT_TRUE(host.spin_until(
+      [&] { return host.status->mode == C::MODE_RUNNING && host.status->session_id == session; },
+      5s))
+      << "restarted controller: " << describe();
+  std::vector<double> targets;
+  for (int j : d.hand_joints()) targets.push_back(d.joints[static_cast<std::size_t>(j)].home_rad);
+  int64_t answered = -1;
+  const auto until = Clock::now() + 500ms;
+  while (Clock::now() < until) {
+    host.spin(10ms);
+    if (host.obs && host.obs->session_id == session && host.obs->step > answered) {
+      answered = host.obs->step;
+      host.act(*host.obs, targets, session);
+    }
+  }
+  EXPECT_EQ(host.status->mode, C::MODE_RUNNING) << describe();
+  EXPECT_EQ(host.status->fault_bits, 0) << describe();
   EXPECT_GT(host.states, 0) << host.state_rejected;
   EXPECT_LE(host.worst_position_excess_rad, 1e-3) << host.worst_joint;
   ctrl->signal(SIGTERM);

@@ -86,11 +86,23 @@ class Host {
   // (N·m) and measured position beyond its hard range (rad), with the joint that did it.
   double worst_torque_excess_Nm = 0, worst_position_excess_rad = 0;
   std::string worst_joint;
+  // Fastest measured |qd| as a fraction of the joint's velocity limit, and that joint.
+  double worst_velocity_fraction = 0;
+  std::string worst_velocity_joint;
+  std::vector<double> peak_velocity_fraction;  // the same per joint (description order)
+  // Forgets the worst values above (to judge one stretch of a test).
+  void reset_worst() {
+    worst_torque_excess_Nm = worst_position_excess_rad = worst_velocity_fraction = 0;
+    worst_joint.clear();
+    worst_velocity_joint.clear();
+    peak_velocity_fraction.assign(d_.joints.size(), 0.0);
+  }
   // Closest approach of any joint to its hard range (rad, negative: outside), per joint index:
   // shows whether a test actually brought a joint to its stop.
   std::vector<double> nearest_limit_rad;
   int64_t states = 0;
-  std::string state_rejected;  // why the newest refused joint_state_t was refused
+  std::vector<double> q_measured;  // q of the newest joint_state_t (rad)
+  std::string state_rejected;      // why the newest refused joint_state_t was refused
   std::optional<observation_t> obs;
   int64_t obs_count = 0;
 
@@ -117,7 +129,9 @@ class Host {
       return;
     }
     ++states;
+    q_measured = s.q;
     nearest_limit_rad.resize(d_.joints.size(), HUGE_VAL);
+    peak_velocity_fraction.resize(d_.joints.size(), 0.0);
     for (std::size_t j = 0; j < d_.joints.size(); ++j) {
       const auto& l = d_.joints[j].limits;
       const double tau = std::abs(s.tau[j]) - l.torque_Nm;
@@ -130,6 +144,12 @@ class Host {
       if (pos > worst_position_excess_rad) {
         worst_position_excess_rad = pos;
         worst_joint = d_.joints[j].name;
+      }
+      const double v = std::abs(s.qd[j]) / l.velocity_rad_s;
+      peak_velocity_fraction[j] = std::max(peak_velocity_fraction[j], v);
+      if (v > worst_velocity_fraction) {
+        worst_velocity_fraction = v;
+        worst_velocity_joint = d_.joints[j].name;
       }
     }
   }

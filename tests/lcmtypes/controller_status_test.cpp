@@ -34,8 +34,8 @@ TEST_F(ControllerStatusValidation, RejectsUnknownEnums) {
   m.bus_state[1] = 4;
   EXPECT_REJECTED(m, layout, "controller_status_t.bus_state[1] = 4: unknown bus state");
   m = good;
-  m.mode = 6;
-  EXPECT_REJECTED(m, layout, "controller_status_t.mode = 6: unknown controller mode");
+  m.mode = 7;  // MODE_RECOVERING = 6 is the last mode
+  EXPECT_REJECTED(m, layout, "controller_status_t.mode = 7: unknown controller mode");
 }
 
 TEST_F(ControllerStatusValidation, RejectsNonFiniteOrNegativeStatistics) {

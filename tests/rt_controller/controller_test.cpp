@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -49,6 +50,107 @@ TEST(Controller, RefusesASessionUntilHomed) {
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Init);
   EXPECT_GT(rig.state().commands_refused, 0);
+}
+
+// Runs the rig until the firmware has processed ENABLE on every joint (the acks are on the bus);
+// returns the cycles it took, -1 if not within `max_cycles`.
+int cycles_until_all_enabled(LoopbackRig& rig, int max_cycles) {
+  for (int i = 1; i <= max_cycles; ++i) {
+    rig.cycle();
+    bool all = true;
+    for (std::size_t j = 0; j < rig.n; ++j) all = all && rig.firmware->enabled(static_cast<int>(j));
+    if (all) return i;
+  }
+  return -1;
+}
+
+bool any_torque_commanded(const StateSnapshot& s, std::size_t n) {
+  for (std::size_t j = 0; j < n; ++j)
+    if (s.tau_command_Nm[j] != 0.0) return true;
+  return false;
+}
+
+// Fault: a motor acknowledges ENABLE, and its replies after the ack still carry a latched
+// COMMAND_TIMEOUT (the race seen after a controller restart: the ack alone is not the motor's
+// state). Expected: the controller stays in start-up (zero commands) instead of going on and
+// faulting; its repeated ENABLE (every 100 cycles) clears the latch, it leaves start-up only on
+// a clean reply from every joint, then homes to IDLE with no fault. Deadline: start-up over
+// within 2 ENABLE repeats (200 cycles) of the latch.
+TEST(ControllerStartup, WaitsForACleanReplyAfterTheEnableAckNotForTheAckAlone) {
+  LoopbackRig rig;
+  rig.q[0] = 0.2;  // away from home: the first normal cycle commands a torque
+  const int enabled_at = cycles_until_all_enabled(rig, 100);
+  ASSERT_GT(enabled_at, 0);
+  constexpr int kJoint = 5;
+  rig.firmware->inject_fault_bits(kJoint, hw::protocol::fault::kCommandTimeout);
+  int left_startup = -1;
+  for (int i = 1; i <= 300 && left_startup < 0; ++i) {
+    rig.cycle();
+    if (any_torque_commanded(rig.state(), rig.n)) {
+      left_startup = i;
+      // Leaving start-up, the controller has seen this joint's motor applying commands again.
+      EXPECT_EQ(rig.state().motor_faults[kJoint] & hw::protocol::fault::kLatchedMask, 0);
+    }
+  }
+  ASSERT_GT(left_startup, 0) << "never left start-up";
+  EXPECT_LE(left_startup, 200);
+  EXPECT_GE(left_startup, 50) << "left start-up while the joint still reported its latch";
+  const auto events = rig.events();
+  EXPECT_FALSE(has_event(events, FaultCode::MotorFault));
+  EXPECT_NE(rig.mode(), Mode::Fault);
+  ASSERT_TRUE(rig.bring_up());
+  EXPECT_EQ(rig.state().fault_bits, 0U);
+}
+
+// The rig's motors re-made (a power cycle of every drive), joint `hot` with an over-temperature
+// limit below ambient: its ENABLE fails (FAULT_PERSISTS) and its replies carry the fault.
+void remake_firmware(LoopbackRig& rig, int hot) {
+  sim::FirmwareConfig fw;
+  for (std::size_t j = 0; j < rig.n; ++j) {
+    const auto& l = rig.description.joints[j].limits;
+    fw.motors.push_back(sim::MotorModel::for_joint(l.torque_Nm, l.temperature_max_C));
+  }
+  if (hot >= 0) fw.motors[static_cast<std::size_t>(hot)].temperature_limit_C = 0.0;
+  std::vector<hw::Bus*> sim_ends;
+  for (std::size_t k = 1; k < rig.owned.size(); k += 2) sim_ends.push_back(rig.owned[k].get());
+  rig.firmware = std::make_unique<sim::VirtualFirmware>(rig.layout, sim_ends, fw);
+}
+
+// Fault: a motor whose fault persists (over-temperature cause present) never enables: its ENABLE
+// is refused and every reply carries fault bits. Expected: FAULT motor_fault naming that joint
+// (measured = its reply's fault bits) when the bounded wait startup_enable_timeout_cycles
+// (1000 cycles = 1 s) after ENABLE is over, never a normal cycle before; once the drive is
+// healthy (power-cycled), reset_fault goes through ENABLE again and reaches IDLE.
+TEST(ControllerStartup, FaultsNamingTheJointWhenItsRepliesNeverComeCleanAfterEnable) {
+  LoopbackRig rig;
+  constexpr int kJoint = 9;
+  remake_firmware(rig, kJoint);
+  int enabled_at = -1;  // every joint but kJoint enabled: ENABLE went out
+  int faulted_at = -1;
+  for (int i = 1; i <= 1200 && faulted_at < 0; ++i) {
+    rig.cycle();
+    if (enabled_at < 0 && rig.firmware->enabled(0)) enabled_at = i;
+    ASSERT_FALSE(any_torque_commanded(rig.state(), rig.n)) << "a normal cycle at " << i;
+    if (rig.mode() == Mode::Fault) faulted_at = i;
+  }
+  ASSERT_GT(enabled_at, 0);
+  ASSERT_GT(faulted_at, 0);
+  EXPECT_FALSE(rig.firmware->enabled(kJoint));
+  EXPECT_NEAR(faulted_at - enabled_at, rig.config.startup_enable_timeout_cycles, 2);
+  const auto events = rig.events();
+  const auto e = std::find_if(events.begin(), events.end(),
+                              [](const auto& x) { return x.code == FaultCode::MotorFault; });
+  ASSERT_NE(e, events.end());
+  EXPECT_EQ(e->joint, kJoint);
+  EXPECT_NE(static_cast<int>(e->measured) & hw::protocol::fault::kDisabled, 0);
+  remake_firmware(rig, -1);
+  rig.run_for(0.05);
+  rig.command(Verb::ResetFault, 0);
+  ASSERT_GT(rig.run_until([&] { return rig.mode() == Mode::Idle; }, 1.0), 0.0);
+  rig.run_for(0.1);
+  EXPECT_EQ(rig.mode(), Mode::Idle);
+  EXPECT_EQ(rig.state().fault_bits, 0U);
+  EXPECT_TRUE(rig.firmware->enabled(kJoint));
 }
 
 class RunningController : public ::testing::Test {
@@ -286,17 +388,30 @@ TEST_F(RunningController, ResetFaultIsRefusedWhileOutsideLimits) {
 namespace mtrf::rt {
 namespace {
 
-TEST(ControllerWorkspace, FaultsWhenTheMeasuredEndEffectorLeavesTheBox) {
+// A loopback rig whose controller and plant both have the robot's gravity (MuJoCo), homed and
+// RUNNING in session 1: the arm sags when the controller only damps.
+struct GravityRig {
   LoopbackRig rig;
-  MjcfModel model(rig.description.resolve_path(rig.description.models.kinematics_mjcf),
-                  rig.description);
-  MujocoGravity gravity(model), plant_gravity(model);
-  rig.controller = std::make_unique<Controller>(rig.config, *rig.joint_bus, gravity, rig.channels);
-  rig.plant_gravity = &plant_gravity;
-  rig.q = rig.home();
-  ASSERT_TRUE(rig.bring_up());
-  rig.command(Verb::StartSession, 1);
-  rig.cycle();
+  MjcfModel model{rig.description.resolve_path(rig.description.models.kinematics_mjcf),
+                  rig.description};
+  MujocoGravity gravity{model}, plant_gravity{model};
+
+  bool start_running() {
+    rig.controller =
+        std::make_unique<Controller>(rig.config, *rig.joint_bus, gravity, rig.channels);
+    rig.plant_gravity = &plant_gravity;
+    rig.q = rig.home();
+    if (!rig.bring_up()) return false;
+    rig.command(Verb::StartSession, 1);
+    rig.cycle();
+    return true;
+  }
+};
+
+TEST(ControllerWorkspace, FaultsWhenTheMeasuredEndEffectorLeavesTheBox) {
+  GravityRig g;
+  ASSERT_TRUE(g.start_running());
+  LoopbackRig& rig = g.rig;
   // Joint targets that swing the arm sideways, out of the box (no IK clamp on this path).
   std::vector<double> target = rig.home();
   target[0] += 1.5;
@@ -312,6 +427,86 @@ TEST(ControllerWorkspace, FaultsWhenTheMeasuredEndEffectorLeavesTheBox) {
   std::string seen;
   for (const auto& e : events) seen += std::string(safety::to_string(e.code)) + " ";
   EXPECT_TRUE(has_event(events, FaultCode::Workspace)) << seen;
+}
+
+// Fault: the measured EE leaves the workspace box (arm swung sideways by joint targets), FAULT
+// damps only and the arm sags under gravity. Expected (docs/safety.md "Workspace recovery"):
+// reset_fault while still falling is refused, once still accepted into RECOVERING; the arm moves
+// home with gravity feed-forward at recovery_limit_scale of its limits (no measured |qd| above
+// half a joint's velocity limit) while the hand holds, targets sent meanwhile are not followed,
+// and within 15 s the EE is back in the box, the mode IDLE (setpoint = measured q) and a new
+// session starts.
+TEST(ControllerWorkspace, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdle) {
+  GravityRig g;
+  ASSERT_TRUE(g.start_running());
+  LoopbackRig& rig = g.rig;
+  std::vector<double> target = rig.home();
+  target[0] += 1.5;
+  int64_t seq = 0;
+  for (int i = 0; i < 5000 && rig.mode() != Mode::Fault; ++i) {
+    if (i % 100 == 0) rig.target(target, 1, seq++);
+    rig.cycle();
+  }
+  ASSERT_EQ(rig.mode(), Mode::Fault);
+  ASSERT_EQ(rig.state().fault_bits, safety::fault_bit(FaultCode::Workspace));
+  // Refused while the arm still falls (damping only), accepted once still.
+  rig.command(Verb::ResetFault, 0);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Fault);
+  const double still_s = rig.run_until(
+      [&] {
+        for (std::size_t j = 0; j < rig.n; ++j)
+          if (std::abs(rig.qd[j]) > 0.5 * rig.config.recovery_start_velocity_max_rad_s)
+            return false;
+        return true;
+      },
+      20.0);
+  ASSERT_GT(still_s, 0.0) << "the damped arm never came to rest";
+  ASSERT_EQ(rig.state().fault_bits, safety::fault_bit(FaultCode::Workspace))
+      << "the sag latched another fault";
+  rig.events();
+  rig.command(Verb::ResetFault, 0);
+  rig.cycle();
+  ASSERT_EQ(rig.mode(), Mode::Recovering)
+      << safety::to_string(static_cast<safety::CommandResult>(rig.state().last_command_result));
+  std::vector<double> away = rig.home();
+  away[2] += 0.8;
+  double peak_fraction = 0;  // of the velocity limit, worst joint
+  int cycles = 0;
+  while (rig.mode() == Mode::Recovering && cycles < 15000) {
+    if (cycles % 100 == 0) rig.target(away, 1, seq++);  // the old session's targets: not followed
+    rig.cycle();
+    ++cycles;
+    for (std::size_t j = 0; j < rig.n; ++j) {
+      peak_fraction =
+          std::max(peak_fraction, std::abs(rig.qd[j]) / rig.config.joints[j].limits.velocity_rad_s);
+    }
+  }
+  ASSERT_EQ(rig.mode(), Mode::Idle) << "after " << cycles << " cycles";
+  EXPECT_LE(cycles * rig.config.period_s, 15.0);
+  std::printf("[ recovery ] loopback: RECOVERING -> IDLE in %.2f s, peak |qd| %.2f of the limit\n",
+              cycles * rig.config.period_s, peak_fraction);
+  EXPECT_LE(peak_fraction, 0.5);
+  const auto events = rig.events();
+  EXPECT_FALSE(has_event(events, FaultCode::TorqueClamp));
+  double ee[3];
+  ASSERT_TRUE(g.gravity.ee_position_rt(ee));
+  const auto& lo = rig.config.workspace_min_m;
+  const auto& hi = rig.config.workspace_max_m;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(ee[i], lo[i]);
+    EXPECT_LE(ee[i], hi[i]);
+  }
+  for (std::size_t j = 0; j < rig.n; ++j) {
+    EXPECT_NEAR(rig.q[j], rig.home()[j], 0.02) << rig.description.joints[j].name;
+    EXPECT_NEAR(rig.state().q_setpoint_rad[j], rig.state().q_rad[j], 0.005);
+  }
+  rig.run_for(0.5);
+  EXPECT_EQ(rig.mode(), Mode::Idle);
+  rig.command(Verb::StartSession, 2);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Running);
+  EXPECT_EQ(rig.state().fault_bits, 0U);
 }
 
 }  // namespace

@@ -115,6 +115,69 @@ TEST_F(ModeMachineTest, EstopFaultsImmediatelyAndRecordsItsCause) {
   EXPECT_EQ(m.fault_bits(), fault_bit(FaultCode::Estop) | fault_bit(FaultCode::MotorFault));
 }
 
+// docs/safety.md "Workspace recovery": a workspace-only FAULT whose joints are inside and still
+// resets into RECOVERING, which takes no session and no resume, and ends in IDLE.
+TEST_F(ModeMachineTest, AWorkspaceOnlyFaultResetsIntoRecoveringWhichEndsInIdle) {
+  start(3);
+  Event cause;
+  cause.code = FaultCode::Workspace;
+  m.fault_rt(cause, events);
+  ASSERT_EQ(m.mode(), Mode::Fault);
+  EXPECT_EQ(m.command_rt(Verb::ResetFault, 0, ResetCheck::Outside, events),
+            CommandResult::RefusedOutsideLimits);
+  EXPECT_EQ(m.command_rt(Verb::ResetFault, 0, ResetCheck::WorkspaceOnly, events),
+            CommandResult::Accepted);
+  EXPECT_EQ(m.mode(), Mode::Recovering);
+  EXPECT_EQ(m.fault_bits(), 0U);
+  EXPECT_EQ(m.session_id(), 0) << "the session ended with the FAULT";
+  // While the arm moves home by itself nothing else is accepted but estop and shutdown.
+  EXPECT_EQ(m.command_rt(Verb::StartSession, 4, true, events), CommandResult::RefusedMode);
+  EXPECT_EQ(m.command_rt(Verb::Resume, 3, true, events), CommandResult::RefusedMode);
+  EXPECT_EQ(m.command_rt(Verb::Hold, 3, true, events), CommandResult::RefusedMode);
+  EXPECT_EQ(m.command_rt(Verb::ResetFault, 0, true, events), CommandResult::RefusedMode);
+  m.action_age_rt(ActionAge::Lost, events);
+  m.homing_done_rt(events);
+  EXPECT_EQ(m.mode(), Mode::Recovering);
+  events.clear_rt();
+  m.recovery_done_rt(events);
+  EXPECT_EQ(m.mode(), Mode::Idle);
+  ASSERT_EQ(events.size(), 1U);
+  EXPECT_EQ(events[0].code, FaultCode::Workspace);
+  EXPECT_FALSE(events[0].active) << "the EE is back inside the box";
+  EXPECT_EQ(events[0].mode_before, Mode::Recovering);
+  m.recovery_done_rt(events);  // ignored outside RECOVERING
+  EXPECT_EQ(m.mode(), Mode::Idle);
+  EXPECT_EQ(m.command_rt(Verb::StartSession, 4, true, events), CommandResult::Accepted);
+}
+
+TEST_F(ModeMachineTest, RecoveryIsRefusedWhileAnotherFaultIsLatched) {
+  start(3);
+  Event cause;
+  cause.code = FaultCode::Workspace;
+  m.fault_rt(cause, events);
+  cause.code = FaultCode::VelocityLimit;  // e.g. the arm fell too fast after the FAULT
+  m.fault_rt(cause, events);
+  EXPECT_EQ(m.command_rt(Verb::ResetFault, 0, ResetCheck::WorkspaceOnly, events),
+            CommandResult::RefusedOutsideLimits);
+  EXPECT_EQ(m.mode(), Mode::Fault);
+  EXPECT_EQ(m.fault_bits(), fault_bit(FaultCode::Workspace) | fault_bit(FaultCode::VelocityLimit));
+}
+
+TEST_F(ModeMachineTest, AnyFaultDuringRecoveryLatchesFaultAgain) {
+  start(3);
+  Event cause;
+  cause.code = FaultCode::Workspace;
+  m.fault_rt(cause, events);
+  ASSERT_EQ(m.command_rt(Verb::ResetFault, 0, ResetCheck::WorkspaceOnly, events),
+            CommandResult::Accepted);
+  cause.code = FaultCode::ReplyTimeout;
+  m.fault_rt(cause, events);
+  EXPECT_EQ(m.mode(), Mode::Fault);
+  EXPECT_EQ(events[events.size() - 1].mode_before, Mode::Recovering);
+  m.recovery_done_rt(events);
+  EXPECT_EQ(m.mode(), Mode::Fault) << "latched: only reset_fault leaves FAULT";
+}
+
 TEST_F(ModeMachineTest, HoldCommandStopsARunningSession) {
   start(2);
   EXPECT_EQ(m.command_rt(Verb::Hold, 2, true, events), CommandResult::Accepted);

@@ -40,18 +40,27 @@ tasks:
   # and the closed opening 0.09..0.27 rad: every centred block the pincer closes on counts.
   grasp:
     enable: [arm, pincer]
-    reach_weight: 1.0          # grasp point to block centre (xy)
-    align_weight: 1.0          # block's lateral offset from the pincer axis: approach it head-on
-    close_weight: 0.5          # closing the pincer pays once the block is between the fingers
-    close_near_m: 0.04
+    # Weights per metre and per radian, 10x the first values: with rewards of a few tenths per
+    # step the learned temperature's entropy bonus (alpha starts at 1) drowned the distance terms
+    # for the first ~10k steps.
+    reach_weight: 10.0         # grasp point to block centre (xy)
+    align_weight: 0.0          # block's lateral offset from the pincer axis (off: with it, the
+                               # policies pointed at the block from afar and came no nearer)
+    close_weight: 5.0          # per rad of opening: near, closing below approach_opening pays;
+                               # farther, opening below it costs
+    close_near_m: 0.015        # "near": the block centre within the grasp radius, between the
+                               # fingers (at 0.04 m a closed pincer pushed the block ahead of it)
+    approach_opening_rad: 0.5  # arrive open (home 0.4 rad, fully open 0.8)
+    aim_rate_rad: 0.2          # per step: the pincer's yaw is scripted to turn toward the block
+                               # (the policy's yaw action is ignored; 0: the policy aims)
     grasp_offset_m: 0.015      # grasp point ahead of pincer_site
     grasp_radius_m: 0.015      # block centre within 1.5 cm of the grasp point (the block is 4 cm)
     grasp_opening_max_rad: 0.3 # closed on the block (home opening 0.4 rad)
     success_bonus: 10.0
   fill_drawer:
     enable: [arm, pincer]
-    block_weight: 1.0
-    drawer_weight: 1.0
+    block_weight: 10.0
+    drawer_weight: 10.0
     fill_radius_m: 0.05        # block within 5 cm of the closed drawer's interior centre: a
                                # block pushed against the back wall (the interior is 0.12 m
                                # deep) is 4 cm behind it, so pushing the open drawer shut with
@@ -60,7 +69,7 @@ tasks:
     success_bonus: 10.0
   pull_open:
     enable: [arm, pincer]
-    reach_weight: 1.0
-    open_weight: 5.0
+    reach_weight: 10.0
+    open_weight: 50.0
     open_success_m: 0.12       # of the 0.14 m slide
     success_bonus: 10.0

@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 
 #include "mtrf/host/evaluator.hpp"
+#include "mtrf/host/task_family.hpp"
 #include "mtrf/host/tools.hpp"
 #include "mtrf/host/trainer.hpp"
 
@@ -149,6 +150,10 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, on_stop_signal);
     std::signal(SIGINT, on_stop_signal);
     return mtrf::host::train(o);
+  } catch (const mtrf::host::FamilyError& e) {
+    // A family file that does not validate: a usage error (2), which supervisors do not retry.
+    std::fprintf(stderr, "host_learner: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "host_learner: %s\n", e.what());
     return 1;

@@ -10,8 +10,9 @@ namespace mtrf::host {
 namespace {
 
 const char* mode_name(int8_t mode) {
-  static const char* kNames[] = {"INIT", "IDLE", "RUNNING", "HOLD", "SAFE_IDLE", "FAULT"};
-  return mode >= 0 && mode <= 5 ? kNames[mode] : "UNKNOWN";
+  static const char* kNames[] = {"INIT",      "IDLE",  "RUNNING",   "HOLD",
+                                 "SAFE_IDLE", "FAULT", "RECOVERING"};
+  return mode >= 0 && mode <= 6 ? kNames[mode] : "UNKNOWN";
 }
 
 }  // namespace

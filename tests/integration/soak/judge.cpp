@@ -59,8 +59,9 @@ std::string fmt(const char* f, double v) {
 }
 
 const char* mode_name(int8_t m) {
-  static const char* kNames[] = {"INIT", "IDLE", "RUNNING", "HOLD", "SAFE_IDLE", "FAULT"};
-  return m >= 0 && m <= 5 ? kNames[m] : "UNKNOWN";
+  static const char* kNames[] = {"INIT",      "IDLE",  "RUNNING",   "HOLD",
+                                 "SAFE_IDLE", "FAULT", "RECOVERING"};
+  return m >= 0 && m <= 6 ? kNames[m] : "UNKNOWN";
 }
 
 // From status index `from` (in FAULT): reset accepted (IDLE) and then RUNNING in a session newer

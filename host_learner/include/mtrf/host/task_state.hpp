@@ -16,6 +16,8 @@ struct TaskState {
   std::array<double, 3> hand_pos_m{};   // CSV hand_x hand_y hand_z: end-effector site
   std::vector<double> hand_q_rad;       // CSV hand_q0..: hand joints (16; pincer: 1, its opening)
   double drawer_open_m = 0;             // CSV drawer_open: pincer drawer slide (0 closed)
+  std::vector<double> joint_qd_rad_s;   // measured joint velocities, observation order (not in
+                                        // the CSV: features only, no reward reads them)
   bool object_valid = true;             // false: the object pose is stale (never learned from)
   std::string prev_task;                // CSV prev_task: task of the phase that just ended ("": none)
 };

@@ -3,7 +3,8 @@
 // rewards below follow the released hand-arm rewards' style (negative distances plus a success
 // bonus, r3l/r3l_envs/inhand_env/base.py) and are our choice:
 //   grasp        -w_reach |grasp_xy - block_xy| - w_align |block across the pincer axis|
-//                - w_close opening [block within close_near_m of grasp_xy] + bonus [success];
+//                + w_close max(0, approach_opening_rad - opening) [block within close_near_m]
+//                - w_close max(0, approach_opening_rad - opening) [farther] + bonus [success];
 //                grasp_xy = pincer site + grasp_offset_m along the pincer's axis (its yaw);
 //                success: block within grasp_radius_m of grasp_xy and the opening below
 //                grasp_opening_max_rad (closed on it). The offset and radius follow from the
@@ -12,6 +13,13 @@
 //                sweeps the block away with a finger (seen in training: the pincer chased the
 //                block); the lateral offset pays for pointing the open pincer at the block, so
 //                that moving forward along the axis closes the distance without touching it.
+//                The approach term pays for arriving open: a closed pincer pushes the block
+//                away instead of taking it between the fingers (seen in training: closed
+//                policies that pushed the block 4-5 cm from the grasp point). Open at or
+//                beyond approach_opening_rad, both terms are 0: entering the near zone open
+//                costs nothing and closing there pays at once (with a penalty on any opening
+//                near, -w_close opening, the policies learned to stay open just outside the
+//                zone). approach_opening_rad 0 switches the opening terms off.
 //   fill_drawer  -w_block |block_xy - interior_closed_xy| - w_drawer drawer_open + bonus
 //                [success]; success: block within fill_radius_m of the closed drawer's interior
 //                centre and the drawer closed (drawer_open < closed_tolerance_m).
@@ -51,7 +59,7 @@ const std::vector<std::string>& pincer_groups() {
 class PincerFamily final : public TaskFamily {
  public:
   static constexpr int kJoints = 4;  // shoulder, elbow, wrist, pincer
-  static constexpr int kObsDim = 20;
+  static constexpr int kObsDim = 24;
   static constexpr int kActDim = 4;
   static constexpr int kArmBit = 0;
   static constexpr int kPincerBit = 1;
@@ -80,6 +88,8 @@ class PincerFamily final : public TaskFamily {
     grasp_w_align_ = config.number(g + "align_weight", 0.0, 100.0);
     grasp_w_close_ = config.number(g + "close_weight", 0.0, 100.0);
     grasp_close_near_m_ = config.number(g + "close_near_m", 0.0, 1.0);
+    grasp_approach_opening_rad_ = config.number(g + "approach_opening_rad", 0.0, 2.0);
+    grasp_aim_rate_rad_ = config.number(g + "aim_rate_rad", 0.0, 1.0);
     grasp_offset_m_ = config.number(g + "grasp_offset_m", 0.0, 0.1);
     grasp_radius_m_ = config.number(g + "grasp_radius_m", 0.0, 1.0);
     grasp_opening_max_rad_ = config.number(g + "grasp_opening_max_rad", 0.0, 2.0);
@@ -121,7 +131,7 @@ class PincerFamily final : public TaskFamily {
   void features(const TaskState& s, std::span<float> out) const override {
     if (out.size() != static_cast<std::size_t>(kObsDim) || s.hand_q_rad.size() != 4) {
       throw FamilyError(
-          "family 'pincer': features needs 20 values and a state with 4 joints (opening, "
+          "family 'pincer': features needs 24 values and a state with 4 joints (opening, "
           "shoulder, elbow, wrist)");
     }
     std::size_t k = 0;
@@ -141,6 +151,13 @@ class PincerFamily final : public TaskFamily {
     // The arm's joints: one site pose has two IK branches (elbow left or right) with different
     // reachable yaws, and random actions do cross from one to the other (seen in training).
     for (std::size_t j = 1; j < 4; ++j) put(s.hand_q_rad[j]);
+    // The velocities: an action's move takes more than one policy step to finish (the limiter's
+    // jerk and acceleration limits, PD tracking), so without them the next state is not a
+    // function of this state and action (measured: a step's action correlated more with the next
+    // step's motion than with its own). Absent in CSV states: zeros.
+    for (std::size_t j = 0; j < 4; ++j) {
+      put(j < s.joint_qd_rad_s.size() ? s.joint_qd_rad_s[j] : 0.0);
+    }
   }
 
   TaskState state(const observation_t& obs, const SceneBodies& bodies) const override {
@@ -151,6 +168,7 @@ class PincerFamily final : public TaskFamily {
     s.hand_pos_m = to_arena(obs.ee_pos);
     s.wrist_rot_x_rad = quat_to_euler_xyz(obs.ee_quat)[2];
     s.hand_q_rad = {obs.q.back(), obs.q[0], obs.q[1], obs.q[2]};  // opening first, then the arm
+    s.joint_qd_rad_s.assign(obs.qd.begin(), obs.qd.end());
     // Without the drawer's pose the state is incomplete: never learned from (like a stale object).
     s.drawer_open_m = bodies.drawer_valid
                           ? axis_[0] * (interior_closed_xy_[0] - bodies.drawer_pos_m[0]) +
@@ -166,7 +184,9 @@ class PincerFamily final : public TaskFamily {
       case kGrasp: {
         const double d = hand_to_block(s);
         double r = -grasp_w_reach_ * d - grasp_w_align_ * std::abs(block_across_axis(s));
-        if (d < grasp_close_near_m_) r -= grasp_w_close_ * opening;
+        // Closing below approach_opening_rad pays near the block and costs farther from it.
+        const double closed_by = std::max(0.0, grasp_approach_opening_rad_ - opening);
+        r += d < grasp_close_near_m_ ? grasp_w_close_ * closed_by : -grasp_w_close_ * closed_by;
         return success(kGrasp, s) ? r + grasp_bonus_ : r;
       }
       case kFillDrawer: {
@@ -244,7 +264,10 @@ class PincerFamily final : public TaskFamily {
     out.ee_pos_target[0] = obs.ee_pos[0] + (arm ? max_ee_delta_m_ * u[1] : 0.0);
     out.ee_pos_target[1] = obs.ee_pos[1] + (arm ? max_ee_delta_m_ * u[2] : 0.0);
     out.ee_pos_target[2] = obs.ee_pos[2];  // planar robot: the height is not commanded
-    const double w[3] = {0.0, 0.0, arm ? max_yaw_delta_rad_ * u[3] : 0.0};
+    const double yaw_delta_rad = !arm                                      ? 0.0
+                                 : task == kGrasp && grasp_aim_rate_rad_ > 0 ? aim_at_block(obs)
+                                                                            : max_yaw_delta_rad_ * u[3];
+    const double w[3] = {0.0, 0.0, yaw_delta_rad};
     rotate_quat_world(obs.ee_quat, w, out.ee_quat_target);
     out.enable_mask = box.enable_mask;
     return out;
@@ -257,6 +280,18 @@ class PincerFamily final : public TaskFamily {
                         " joints, the robot " + robot_file_ +
                         " has 4 (shoulder, elbow, wrist, pincer): wrong robot for this family?");
     }
+  }
+  // Scripted aim of the grasp (tasks.grasp.aim_rate_rad > 0): the yaw turns toward the block,
+  // at most aim_rate_rad per step, and holds once the block is within kAimHold_m of the site
+  // (between the fingers the direction is the pincer's own). The policy's yaw action is then
+  // ignored. Why: a learned yaw wound the arm onto its joint stops (shoulder, elbow and wrist
+  // all at a soft limit), where no site delta moved it (seen in every 30k-step run).
+  double aim_at_block(const observation_t& obs) const {
+    constexpr double kAimHold_m = 0.03;
+    const double dx = obs.object_pos[0] - obs.ee_pos[0], dy = obs.object_pos[1] - obs.ee_pos[1];
+    if (std::hypot(dx, dy) < kAimHold_m) return 0.0;
+    const double error = wrap_angle(std::atan2(dy, dx) - quat_to_euler_xyz(obs.ee_quat)[2]);
+    return std::clamp(error, -grasp_aim_rate_rad_, grasp_aim_rate_rad_);
   }
   std::array<double, 3> to_arena(const double (&p)[3]) const {
     return {p[0] - center_m_[0], p[1] - center_m_[1], p[2] - table_z_m_};
@@ -302,6 +337,7 @@ class PincerFamily final : public TaskFamily {
   std::array<double, 2> interior_closed_xy_{}, handle_closed_xy_{}, axis_{1, 0};
   std::array<double, 2> interior_half_uv_{};
   double grasp_w_reach_ = 0, grasp_w_align_ = 0, grasp_w_close_ = 0, grasp_close_near_m_ = 0;
+  double grasp_approach_opening_rad_ = 0, grasp_aim_rate_rad_ = 0;
   double grasp_offset_m_ = 0, grasp_radius_m_ = 0;
   double grasp_opening_max_rad_ = 0, grasp_bonus_ = 0;
   double fill_w_block_ = 0, fill_w_drawer_ = 0, fill_radius_m_ = 0, closed_tolerance_m_ = 0;

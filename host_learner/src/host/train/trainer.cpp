@@ -243,7 +243,8 @@ void Trainer::reconnect(RobotRun& r, const RobotError& why) {
   ++state_.reconnects;
   checkpoint();
   const auto until = std::chrono::steady_clock::now() + o_.reconnect_s;
-  for (;;) {
+  // A stop request (SIGTERM) ends the wait: the run loop then stops with the checkpoint above.
+  while (!stop_requested()) {
     try {
       begin_session(r);
       r.phase_step = 0;  // the interrupted phase starts again: its steps were not all learned
@@ -283,7 +284,10 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
       r.env->wait_until(
           [&] {
             const auto now = Clock::now();
+            if (stop_requested()) return true;
             if (now < reset_from) return false;
+            // RECOVERING (a workspace FAULT's reset) moves home by itself and ends in IDLE,
+            // which begin_session waits for: no more reset_fault meanwhile.
             if (r.env->status() && r.env->status()->mode != controller_status_t::MODE_FAULT)
               return true;
             if (now >= next_try) {
@@ -294,6 +298,7 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
             return now > until;
           },
           "controller out of FAULT after reset_fault");
+      if (stop_requested()) return;  // the run loop stops with the checkpoint above
       if (r.env->status() && r.env->status()->mode == controller_status_t::MODE_FAULT) {
         throw RobotError(RobotError::Kind::Fault,
                          "still in FAULT (fault bits " +

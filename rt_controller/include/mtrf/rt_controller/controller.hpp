@@ -9,8 +9,15 @@
 // Before any valid target arrives (and in every mode but RUNNING) the controller holds: INIT
 // homes to the description's home pose from the measured positions, IDLE holds its targets,
 // HOLD brakes to a stop within the limiter's limits, SAFE_IDLE holds with low gains, FAULT
-// damps only. step_rt() allocates nothing, takes no lock, logs nothing and does no I/O other
-// than the bus (tests/rt_controller counts allocations over 10 000 cycles).
+// damps only, RECOVERING (reset_fault of a workspace-only FAULT) moves home slowly with
+// gravity feed-forward and every check but the workspace box armed, then goes IDLE.
+//
+// Start-up (docs/can_protocol.md §8): zero commands until every joint replied, ENABLE, then
+// normal cycles only once every joint acknowledged ENABLE *and* sent a reply without fault bits
+// after that acknowledgement (bounded: FAULT naming the joint if not within
+// startup_enable_timeout_cycles). reset_fault goes through the same ENABLE step. step_rt()
+// allocates nothing, takes no lock, logs nothing and does no I/O other than the bus
+// (tests/rt_controller counts allocations over 10 000 cycles).
 
 #include <array>
 #include <cstdint>
@@ -58,6 +65,17 @@ struct ControllerConfig {
   double homed_tolerance_rad = 0.01;    // INIT -> IDLE once every joint is this close to home
   double homed_tolerance_rad_s = 0.05;  // ... and this slow
   int startup_listen_cycles = 5;        // cycles of zero commands before ENABLE (protocol §8)
+  // After ENABLE: longest wait for every joint's acknowledgement and a clean reply after it,
+  // then FAULT (motor_fault with the reply's bits, or reply_timeout when nothing came).
+  int startup_enable_timeout_cycles = 1000;
+  // RECOVERING (docs/safety.md "Workspace recovery"): reset_fault of a workspace-only FAULT is
+  // accepted when every joint is this slow; the move home runs at this fraction of each joint's
+  // velocity, acceleration and jerk limits and must end (setpoint home, EE inside the box grown
+  // by workspace_fault_margin_m, every joint this slow again) within the timeout, else FAULT
+  // (workspace) again.
+  double recovery_start_velocity_max_rad_s = 0.2;
+  double recovery_limit_scale = 0.25;
+  double recovery_timeout_s = 30.0;
   // End-effector box (world frame): a measured EE outside it, grown by the margin, faults.
   bool has_workspace = false;
   std::array<double, 3> workspace_min_m{}, workspace_max_m{};
@@ -131,9 +149,18 @@ class Controller {
   const StateSnapshot& last_state() const { return state_; }
 
  private:
-  enum class Startup : uint8_t { Listening, Enabling, Running };
+  // Listening: zero commands until every joint replied; Enabling: ENABLE sent, waiting for the
+  // acks and a clean reply after them; Failed: that wait timed out (FAULT), limp until
+  // reset_fault; Running: normal cycles.
+  enum class Startup : uint8_t { Listening, Enabling, Failed, Running };
 
   void read_and_check_rt(int64_t now_ns, int64_t lateness_ns);
+  bool step_startup_rt();  // true while start-up goes on (no normal checks this cycle)
+  void begin_enabling_rt();
+  void update_model_rt();
+  safety::ResetCheck reset_check_rt() const;
+  void step_recovery_rt(LimiterResult r);
+  void set_limiter_scale_rt(double scale);
   void apply_commands_rt(int64_t now_ns);
   void apply_targets_rt(int64_t now_ns);
   void choose_limiter_target_rt();
@@ -171,11 +198,16 @@ class Controller {
   std::unique_ptr<bool[]> replied_;
   std::unique_ptr<bool[]> ever_replied_;
   std::unique_ptr<bool[]> enable_acked_;
+  std::unique_ptr<bool[]> acked_before_read_;  // enable_acked_ as it was before this cycle's read
+  std::unique_ptr<bool[]> clean_after_ack_;    // newest reply after the ack had no fault bit
   std::vector<double> q_, qd_, tau_measured_, temperature_;
   std::vector<double> hold_target_;    // the target in every mode but RUNNING
   std::vector<double> action_target_;  // the newest accepted action's targets (soft-clamped)
   std::vector<double> tau_g_, tau_;
   std::vector<uint8_t> motor_faults_;
+  double ee_m_[3] = {0, 0, 0};  // measured EE (world), valid when ee_valid_
+  bool ee_valid_ = false;
+  int64_t recovery_cycles_ = 0;  // cycles of RECOVERING with the motors enabled
   TargetSet incoming_;
   CommandRequest request_;
   StateSnapshot state_;

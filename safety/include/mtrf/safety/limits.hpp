@@ -95,6 +95,9 @@ class WorkspaceBox {
   bool clamp_rt(double* p_target_m) const;
   // True when the measured EE is inside the box grown by margin_m on each side.
   bool contains_rt(const double* p_m, double margin_m) const;
+  // How far the measured EE is outside the box [m]: the largest excess over the three axes,
+  // 0 inside; +inf for a non-finite position.
+  double outside_by_rt(const double* p_m) const;
 
  private:
   double min_m_[3];

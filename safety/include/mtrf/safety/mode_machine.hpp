@@ -4,6 +4,8 @@
 //   INIT --homing done--> IDLE --start_session--> RUNNING --action stale--> HOLD --resume-->
 //   RUNNING HOLD --action lost--> SAFE_IDLE --start_session (new id)--> IDLE --> RUNNING any
 //   --fault or estop--> FAULT (latched) --reset_fault, state inside limits--> IDLE
+//   FAULT (workspace only) --reset_fault, joints inside and still, EE outside--> RECOVERING
+//   --back home inside the box--> IDLE
 //
 // Pure logic, no clock and no I/O: the caller feeds it commands, watchdog verdicts and faults
 // and reads the mode. Every call is RT-safe (no allocation) and reports the resulting
@@ -37,6 +39,13 @@ enum class CommandResult : int8_t {
 };
 const char* to_string(CommandResult result);
 
+// reset_fault's precondition: the controller's verdict on the measured state.
+enum class ResetCheck : int8_t {
+  Inside,         // every joint inside its hard limits, the EE inside the box (with its margin)
+  WorkspaceOnly,  // every joint inside its hard limits and still; only the EE is outside the box
+  Outside,        // a joint outside its hard limits, or moving, or a reply missing
+};
+
 // Verdict of the action watchdog for this cycle (see watchdogs.hpp).
 enum class ActionAge : int8_t { Fresh, Stale, Lost };
 
@@ -50,10 +59,21 @@ class ModeMachine {
   // INIT -> IDLE once the joints reached home. Ignored in other modes.
   void homing_done_rt(EventList& events);
 
-  // A validated command. `state_within_limits` is the hard-limit monitor's verdict on the
-  // measured state (only reset_fault uses it).
-  CommandResult command_rt(Verb verb, int64_t session_id, bool state_within_limits,
+  // A validated command. `reset_check` is the controller's verdict on the measured state (only
+  // reset_fault uses it): Inside -> IDLE; WorkspaceOnly -> RECOVERING when workspace is the only
+  // latched fault (any other latched cause needs the operator: refused); Outside -> refused.
+  CommandResult command_rt(Verb verb, int64_t session_id, ResetCheck reset_check,
                            EventList& events);
+  // The same with a yes/no verdict (true: Inside, false: Outside).
+  CommandResult command_rt(Verb verb, int64_t session_id, bool state_within_limits,
+                           EventList& events) {
+    return command_rt(verb, session_id,
+                      state_within_limits ? ResetCheck::Inside : ResetCheck::Outside, events);
+  }
+
+  // RECOVERING -> IDLE once the recovery move arrived (EE back inside the box); reported as a
+  // Workspace event that clears. Ignored in other modes.
+  void recovery_done_rt(EventList& events);
 
   // RUNNING -> HOLD when Stale, HOLD -> SAFE_IDLE when Lost (RUNNING -> HOLD -> SAFE_IDLE in one
   // call if an action was never fresh for the whole safe-idle timeout).

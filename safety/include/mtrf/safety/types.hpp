@@ -10,12 +10,13 @@ namespace mtrf::safety {
 
 // DESIGN.md §6.
 enum class Mode : int8_t {
-  Init = 0,      // homing, not yet ready
-  Idle = 1,      // holding, waiting for a session
-  Running = 2,   // following host actions
-  Hold = 3,      // no valid action for the hold timeout: stopped, holding the last target
-  SafeIdle = 4,  // no valid action for the safe-idle timeout: low gains, session ended
-  Fault = 5,     // latched: damping only, until reset_fault with the state inside limits
+  Init = 0,        // homing, not yet ready
+  Idle = 1,        // holding, waiting for a session
+  Running = 2,     // following host actions
+  Hold = 3,        // no valid action for the hold timeout: stopped, holding the last target
+  SafeIdle = 4,    // no valid action for the safe-idle timeout: low gains, session ended
+  Fault = 5,       // latched: damping only, until reset_fault with the state inside limits
+  Recovering = 6,  // reset_fault of a workspace-only FAULT: a slow move home, actions refused
 };
 
 enum class FaultCode : int16_t {
