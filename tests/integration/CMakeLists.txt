@@ -105,9 +105,9 @@ target_link_libraries(workspace_recovery_tests PRIVATE mujoco::mujoco)
 # scripts/reproduce --quick regenerates the results and performance tables and plots (issue 9).
 add_test(NAME Reproduce.QuickRegeneratesEveryTableAndPlot
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh)
-# Disabled in the suite for now: it passed in CI (137 s) but one of its 8 pincer runs once ended on
-# a velocity_limit FAULT the policy caused (the runs now pass --reset-faults); run it by hand with
-# `tests/integration/reproduce_test.sh` until it has a record of passing.
+# It runs the training processes itself (8 pincer runs, 2 at a time, and a short basketball run):
+# alone, so that other tests' processes do not share its 2 cores. Every run resets a FAULT the
+# policy caused (run-sim's default since one of its runs once ended on a velocity_limit FAULT).
 set_tests_properties(Reproduce.QuickRegeneratesEveryTableAndPlot PROPERTIES
   LABELS "integration;results" TIMEOUT 1500 ENVIRONMENT "BUILD_DIR=${PROJECT_BINARY_DIR}"
-  DISABLED TRUE)
+  RUN_SERIAL TRUE)
