@@ -206,21 +206,42 @@ TEST_F(PincerFamilyTest, ActionMovesInThePlaneAtTheMeasuredHeight) {
   EXPECT_NEAR(r.ee_pos_target[0], 0.305, 1e-12);
   EXPECT_NEAR(r.ee_pos_target[1], 0.095, 1e-12);
   EXPECT_NEAR(r.ee_pos_target[2], 0.045, 1e-12);
-  // grasp aims at the block (aim_rate_rad 0.2): it lies at 3 pi / 4 from the site (0.3, 0.1),
-  // the pincer points at 0.5, so the yaw turns by the most, +0.2, whatever a[3] says.
-  EXPECT_NEAR(r.ee_quat_target[0], std::cos(0.35), 1e-12);
-  EXPECT_NEAR(r.ee_quat_target[3], std::sin(0.35), 1e-12);
+  // Yaw 0.5 + 0.05 (a[3] clipped to 1) about world z.
+  EXPECT_NEAR(r.ee_quat_target[0], std::cos(0.275), 1e-12);
+  EXPECT_NEAR(r.ee_quat_target[3], std::sin(0.275), 1e-12);
   EXPECT_NEAR(r.ee_quat_target[1], 0.0, 1e-12);
   EXPECT_EQ(r.enable_mask, 0b11);
+}
+
+// pincer.yaml with the grasp's scripted aim on (tasks.grasp.aim_rate_rad 0.2; shipped off).
+TEST(PincerAim, GraspYawTurnsTowardTheBlockAndHoldsOnceItIsBetweenTheFingers) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("mtrf_pincer_aim_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ifstream in(kConfigDir + "/pincer.yaml");
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  yaml.replace(yaml.find("aim_rate_rad: 0.0"), 17, "aim_rate_rad: 0.2");
+  std::ofstream(dir / "pincer.yaml") << yaml;
+  const auto family = make_family("pincer", dir.string());
+  const int grasp = family->task_index("grasp"), fill = family->task_index("fill_drawer");
+  const observation_t obs = pincer_observation();
+  const std::vector<float> a = {1.0F, 0.5F, -0.5F, 2.0F};
+  // The block lies at 3 pi / 4 from the site (0.3, 0.1), the pincer points at 0.5: the yaw turns
+  // by the most, +0.2, whatever a[3] says.
+  const action_t aimed = family->action(grasp, obs, a, 0);
+  EXPECT_NEAR(aimed.ee_quat_target[0], std::cos(0.35), 1e-12);
+  EXPECT_NEAR(aimed.ee_quat_target[3], std::sin(0.35), 1e-12);
+  EXPECT_NEAR(aimed.ee_pos_target[0], 0.305, 1e-12);  // the site still follows the policy
   // Within 3 cm of the site the block is between the fingers: the yaw holds.
   observation_t near = obs;
   near.object_pos[0] = 0.32;
   near.object_pos[1] = 0.11;
-  EXPECT_NEAR(family_->action(task("grasp"), near, a, 0).ee_quat_target[3], std::sin(0.25), 1e-12);
-  // The other tasks take the policy's yaw: 0.5 + 0.05 (a[3] clipped to 1) about world z.
-  const action_t fill = family_->action(task("fill_drawer"), obs, a, 0);
-  EXPECT_NEAR(fill.ee_quat_target[0], std::cos(0.275), 1e-12);
-  EXPECT_NEAR(fill.ee_quat_target[3], std::sin(0.275), 1e-12);
+  EXPECT_NEAR(family->action(grasp, near, a, 0).ee_quat_target[3], std::sin(0.25), 1e-12);
+  // The other tasks take the policy's yaw.
+  EXPECT_NEAR(family->action(fill, obs, a, 0).ee_quat_target[3], std::sin(0.275), 1e-12);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {

@@ -51,8 +51,10 @@ tasks:
     close_near_m: 0.015        # "near": the block centre within the grasp radius, between the
                                # fingers (at 0.04 m a closed pincer pushed the block ahead of it)
     approach_opening_rad: 0.5  # arrive open (home 0.4 rad, fully open 0.8)
-    aim_rate_rad: 0.2          # per step: the pincer's yaw is scripted to turn toward the block
-                               # (the policy's yaw action is ignored; 0: the policy aims)
+    aim_rate_rad: 0.0          # > 0: per step, the pincer's yaw is scripted to turn toward the
+                               # block and the policy's yaw action is ignored. Off: with 0.2 one
+                               # run of two grasped, but the scripted cycle's grasp inside the
+                               # open drawer (pointing along the drawer) no longer fit in a phase
     grasp_offset_m: 0.015      # grasp point ahead of pincer_site
     grasp_radius_m: 0.015      # block centre within 1.5 cm of the grasp point (the block is 4 cm)
     grasp_opening_max_rad: 0.3 # closed on the block (home opening 0.4 rad)
