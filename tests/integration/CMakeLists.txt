@@ -94,6 +94,12 @@ mtrf_add_process_test(controller_kill_limp_tests controller_kill_limp_test.cpp
   ControllerKill.RealtimeMotorsGoLimpWithin25msOfTheLastCommandAndARestartReachesIdle
   "integration;fault" 120)
 target_link_libraries(controller_kill_limp_tests PRIVATE mujoco::mujoco)
+# Realtime timing under test (25 ms motor watchdog, a realtime restart): alone, so that the other
+# tests' processes on the 2 cores do not add stalls to this VM's own (a restarted controller once
+# met a deadline_miss under ctest -j2).
+set_tests_properties(
+  ControllerKill.RealtimeMotorsGoLimpWithin25msOfTheLastCommandAndARestartReachesIdle
+  PROPERTIES RUN_SERIAL TRUE)
 
 # A workspace FAULT (arm swung out of the box) resets into RECOVERING: a slow move home, then
 # IDLE and a new session (docs/safety.md "Workspace recovery").

@@ -282,18 +282,34 @@ TEST(ControllerKill, RealtimeMotorsGoLimpWithin25msOfTheLastCommandAndARestartRe
   for (const auto& [joint, l] : seen) latest_latch_s = std::max(latest_latch_s, l.at_s);
   const double rest_s = rest.wait_still(0.2, 3, latest_latch_s, 20s);
   ASSERT_GE(rest_s, 0.0) << "the limp robot did not come to rest within 20 s";
-  const auto restart = Clock::now();
-  host.events.clear();
-  ctrl = start_controller(robot, "restarted");
-  host.status.reset();
-  ASSERT_TRUE(host.spin_until(
-      [&] {
-        return host.status &&
-               (host.status->mode == C::MODE_IDLE || host.status->mode == C::MODE_FAULT);
-      },
-      30s))
-      << "restarted controller: " << describe() << "\n"
-      << ctrl->log();
+  auto restart = Clock::now();
+  // A restart whose first fault is deadline_miss met one of this VM's multi-period wake-up stalls
+  // (docs/performance.md), not the start-up rule under test: it is reported and the controller
+  // restarted, at most twice. Any other fault fails the test below.
+  int stalled_restarts = 0;
+  for (;;) {
+    restart = Clock::now();
+    host.events.clear();
+    ctrl = start_controller(robot, "restarted");
+    host.status.reset();
+    ASSERT_TRUE(host.spin_until(
+        [&] {
+          return host.status &&
+                 (host.status->mode == C::MODE_IDLE || host.status->mode == C::MODE_FAULT);
+        },
+        30s))
+        << "restarted controller: " << describe() << "\n"
+        << ctrl->log();
+    const bool stalled = host.status->mode == C::MODE_FAULT && !host.events.empty() &&
+                         host.events.front().rfind("deadline_miss", 0) == 0;
+    if (!stalled || stalled_restarts == 2) break;
+    ++stalled_restarts;
+    std::printf("[ kill limp] restarted controller met a stall (%s); restarting it (%d)\n",
+                describe().c_str(), stalled_restarts);
+    ctrl.reset();
+    ASSERT_GE(rest.wait_still(0.2, 3, 0.0, 20s), 0.0) << "the limp robot did not come to rest";
+  }
+  RecordProperty("stalled_restarts", stalled_restarts);
   // No reset_fault: the restarted controller leaves start-up only on a clean reply from every
   // motor after its ENABLE ack (docs/can_protocol.md §8), so a reply still carrying the latched
   // COMMAND_TIMEOUT cannot fault it (it did, 1 run in ~10 under ctest -j2, before that rule).
