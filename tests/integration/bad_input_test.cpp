@@ -463,7 +463,7 @@ TEST(BadInput, ThousandsOfBadDatagramsAreRejectedByReasonNothingMovesNoDeadlineI
       root, keys.dir / "rig", {{"motor_timeout_ms: 25", "motor_timeout_ms: 100"}});
   ASSERT_FALSE(robot.empty()) << "dhand_sawyer.yaml's watchdogs changed: update this test";
   const robot::Description d = robot::load_description(robot);
-  ASSERT_EQ(d.watchdogs.reply_missing_cycles, 60);
+  ASSERT_EQ(d.watchdogs.reply_missing_cycles, 200);
   const std::string key_file = keys.write("auth.key", 0600);
   const msg::AuthKey key = msg::AuthKey::load(key_file);
   Host host(d);
@@ -571,6 +571,8 @@ TEST(BadInput, ThousandsOfBadDatagramsAreRejectedByReasonNothingMovesNoDeadlineI
     const auto round_start = Clock::now();
     if (Clock::now() - last_keep_alive > 60ms) {
       ASSERT_TRUE(keep_alive()) << "keep-alive action not seen: mode " << int{host.status->mode}
+                                << ", fault bits " << host.status->fault_bits << ", events "
+                                << testing::join_events(host.events)
                                 << ", action age " << host.status->action_age_us << " us, rejected "
                                 << host.status->rejected_action << " (sent " << total(sent_action)
                                 << "), " << host.status->last_reject_reason << ", round " << round;
@@ -591,6 +593,8 @@ TEST(BadInput, ThousandsOfBadDatagramsAreRejectedByReasonNothingMovesNoDeadlineI
     ASSERT_TRUE(counted(a.kind)) << "round " << round;
     if (Clock::now() - last_keep_alive > 60ms) {  // the bad action is consumed: the slot is free
       ASSERT_TRUE(keep_alive()) << "keep-alive action not seen: mode " << int{host.status->mode}
+                                << ", fault bits " << host.status->fault_bits << ", events "
+                                << testing::join_events(host.events)
                                 << ", action age " << host.status->action_age_us << " us, rejected "
                                 << host.status->rejected_action << " (sent " << total(sent_action)
                                 << "), " << host.status->last_reject_reason << ", round " << round;

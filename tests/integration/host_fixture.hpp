@@ -169,6 +169,14 @@ class Host {
   int64_t sim_seq_ = 0;
 };
 
+// The safety events a Host recorded, for failure messages (clamps left out: they are many).
+inline std::string join_events(const std::vector<std::string>& events) {
+  std::string out;
+  for (const auto& e : events)
+    if (e.find("clamp") == std::string::npos) out += (out.empty() ? "" : "; ") + e;
+  return out.empty() ? "none" : out;
+}
+
 inline std::string log_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() /
           ("mtrf_" + name + "_" + std::to_string(getpid()) + ".log"))

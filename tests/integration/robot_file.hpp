@@ -38,10 +38,11 @@ inline std::string robot_file_with(const std::string& root, const std::filesyste
   return out.string();
 }
 
-// dhand_sawyer.yaml with the controller's timing watchdogs widened (reply_missing_cycles 5 -> 60,
-// overrun_consecutive_max 20 -> 100, overrun_single_max_periods 5 -> 60), plus `also`. This VM
+// dhand_sawyer.yaml with the controller's timing watchdogs widened (reply_missing_cycles 5 -> 200,
+// overrun_consecutive_max 20 -> 200, overrun_single_max_periods 5 -> 200), plus `also`. This VM
 // has no PREEMPT_RT and its two vCPUs are shared: cyclictest (-m -p80 -i1000) measures wake-ups
-// up to 17 ms late at times, which trips the default rules (one overrun > 5 periods, 5 missing
+// up to 17-22 ms late at times (and a realtime test alone on the machine still met a FAULT with
+// 60-period rules once), which trips the default rules (one overrun > 5 periods, 5 missing
 // replies) with FAULT, as it should on a robot. That reaction is tested in sim_faults_test; a
 // realtime test of something else widens them so they do not hide what it is about. Limits,
 // gate and authentication stay as they are.
@@ -49,9 +50,9 @@ inline std::string robot_file_with_wide_timing(const std::string& root,
                                                const std::filesystem::path& dir,
                                                std::initializer_list<Replacement> also = {}) {
   std::vector<Replacement> replacements = {
-      {"reply_missing_cycles: 5", "reply_missing_cycles: 60"},
-      {"overrun_consecutive_max: 20", "overrun_consecutive_max: 100"},
-      {"overrun_single_max_periods: 5", "overrun_single_max_periods: 60"}};
+      {"reply_missing_cycles: 5", "reply_missing_cycles: 200"},
+      {"overrun_consecutive_max: 20", "overrun_consecutive_max: 200"},
+      {"overrun_single_max_periods: 5", "overrun_single_max_periods: 200"}};
   replacements.insert(replacements.end(), also.begin(), also.end());
   return robot_file_with(root, dir, "dhand_sawyer.yaml", replacements);
 }
