@@ -42,6 +42,7 @@ Verdict validate(const controller_status_t& m, const Layout& layout) {
   }
   c.at_least("cycles", m.cycles, int64_t{0});
   c.at_least("overruns", m.overruns, int64_t{0});
+  c.at_least("skipped_periods", m.skipped_periods, int64_t{0});
   const struct {
     const char* name;
     float value;
@@ -126,6 +127,7 @@ const wire::Schema& schema_of<controller_status_t>() {
       {"worst_reply_joint", Kind::i32, 1, -1},
       {"cycles", Kind::i64, 1, -1},
       {"overruns", Kind::i64, 1, -1},
+      {"skipped_periods", Kind::i64, 1, -1},
       {"period_mean_us", Kind::f32, 1, -1},
       {"period_p99_us", Kind::f32, 1, -1},
       {"period_max_us", Kind::f32, 1, -1},
@@ -136,12 +138,12 @@ const wire::Schema& schema_of<controller_status_t>() {
       {"compute_p99_us", Kind::f32, 1, -1},
       {"compute_max_us", Kind::f32, 1, -1},
       {"n_buses", Kind::i32, 1, -1},
-      {"bus_name", Kind::string, 0, 20},
-      {"bus_state", Kind::i8, 0, 20},
-      {"bus_frames_tx", Kind::i64, 0, 20},
-      {"bus_frames_rx", Kind::i64, 0, 20},
-      {"bus_errors", Kind::i64, 0, 20},
-      {"bus_load", Kind::f32, 0, 20},
+      {"bus_name", Kind::string, 0, 21},
+      {"bus_state", Kind::i8, 0, 21},
+      {"bus_frames_tx", Kind::i64, 0, 21},
+      {"bus_frames_rx", Kind::i64, 0, 21},
+      {"bus_errors", Kind::i64, 0, 21},
+      {"bus_load", Kind::f32, 0, 21},
       {"rejected_action", Kind::i64, 1, -1},
       {"rejected_command", Kind::i64, 1, -1},
       {"rejected_mocap", Kind::i64, 1, -1},

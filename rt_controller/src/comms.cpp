@@ -210,6 +210,7 @@ void Comms::publish_status(int64_t now_ns) {
           : static_cast<int64_t>(state_.worst_reply_missing_cycles * 1e6 / d_->rates.control_hz);
   status_.cycles = stats_.cycles();
   status_.overruns = stats_.overruns();
+  status_.skipped_periods = stats_.skipped_periods();
   const Summary period = stats_.period(), latency = stats_.wakeup_latency(),
                 compute = stats_.compute();
   status_.period_mean_us = period.mean_us;

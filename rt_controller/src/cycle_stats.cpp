@@ -45,6 +45,7 @@ void CycleStats::add(const CycleSample& s) {
   compute_.add(s.compute_us);
   ++cycles_;
   if (s.overrun) ++overruns_;
+  skipped_periods_ += s.skipped_periods;
 }
 
 void CycleStats::start_interval() {

@@ -48,8 +48,10 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
       s.period_us = us(tick.wake_ns - previous_wake);
       s.wakeup_latency_us = us(tick.latency_ns());
       s.compute_us = us(end - tick.wake_ns);
-      lateness = end - clock.next_deadline_ns();  // > 0: finished after the next deadline
+      // > 0: finished after the deadline that followed its own (dropped deadlines included)
+      lateness = end - (tick.deadline_ns + period_ns);
       s.overrun = lateness > 0;
+      s.skipped_periods = tick.skipped_periods;
       channels.samples.push(s);
       previous_wake = tick.wake_ns;
       if (controller.last_state().shutdown_requested) break;

@@ -216,6 +216,23 @@ TEST_F(PincerFamilyTest, ActionMovesInThePlaneAtTheMeasuredHeight) {
   EXPECT_EQ(r.enable_mask, 0b11);
 }
 
+// action.yaw_wrist_range_rad [-1.8, 1.8]: the yaw turns the wrist up to the range's edge, no
+// further out, and always back in.
+TEST_F(PincerFamilyTest, YawStopsAtTheEdgeOfTheWristRangeButTurnsBackIn) {
+  observation_t obs = pincer_observation();  // yaw 0.5
+  const auto yaw_delta = [&](double wrist_rad, float a3) {
+    obs.q[2] = wrist_rad;
+    const action_t r = family_->action(task("grasp"), obs, std::vector<float>{0, 0, 0, a3}, 0);
+    return 2.0 * std::atan2(r.ee_quat_target[3], r.ee_quat_target[0]) - 0.5;
+  };
+  EXPECT_NEAR(yaw_delta(1.5, 1.0F), 0.05, 1e-9);    // inside: the full 0.05 rad
+  EXPECT_NEAR(yaw_delta(1.78, 1.0F), 0.02, 1e-9);   // cut to the edge
+  EXPECT_NEAR(yaw_delta(1.9, 1.0F), 0.0, 1e-9);     // beyond it: no further out
+  EXPECT_NEAR(yaw_delta(1.9, -1.0F), -0.05, 1e-9);  // but back in
+  EXPECT_NEAR(yaw_delta(-1.97, -1.0F), 0.0, 1e-9);  // the other edge
+  EXPECT_NEAR(yaw_delta(-1.97, 0.5F), 0.025, 1e-9);
+}
+
 // pincer.yaml with the grasp's scripted aim on (tasks.grasp.aim_rate_rad 0.2; shipped off).
 TEST(PincerAim, GraspYawTurnsTowardTheBlockAndHoldsOnceItIsBetweenTheFingers) {
   const auto dir =
@@ -282,6 +299,7 @@ TEST(PincerYaml, ErrorsNameFileKeyAndValue) {
   std::string yaml = text.str();
   yaml.replace(yaml.find("open_success_m: 0.12"), 20, "open_success_m: 2.5");
   yaml.replace(yaml.find("enable: [arm, pincer]"), 21, "enable: [arm, gripper]");
+  yaml.replace(yaml.find("yaw_wrist_range_rad: [-1.8, 1.8]"), 32, "yaw_wrist_range_rad: [1, -1]");
   std::ofstream(dir / "pincer.yaml") << yaml;
   const std::string file = (dir / "pincer.yaml").string();
   try {
@@ -292,6 +310,8 @@ TEST(PincerYaml, ErrorsNameFileKeyAndValue) {
                                            "[0, 1]"));
     EXPECT_THAT(e.what(), HasSubstr(file + ": tasks.grasp.enable = 'gripper': not an action group "
                                            "of the robot (arm, pincer)"));
+    EXPECT_THAT(e.what(), HasSubstr(file + ": action.yaw_wrist_range_rad = [1, -1]: must be "
+                                           "[min, max] with min < max"));
   }
   std::filesystem::remove_all(dir);
 }

@@ -656,7 +656,7 @@ TEST(BadInput, ThousandsOfBadDatagramsAreRejectedByReasonNothingMovesNoDeadlineI
   EXPECT_GT(cycles, static_cast<int64_t>(seconds * 900)) << "1 kHz kept";
   // Overruns are this VM's wake-up stalls (robot_file_with_wide_timing), not the traffic: the
   // gate runs in the comms thread, below the RT thread's priority. Measured 5-11 in ~31k cycles
-  // on a quiet VM; a stall of n ms costs about n overruns while the loop catches up: at most 2 %.
+  // on a quiet VM (a stall costs one overrun: the deadlines it passed are dropped): at most 2 %.
   EXPECT_LE(overruns, cycles / 50 + 1);
 
   // 4. A well-formed target beyond the range is accepted and clamped to the soft range.

@@ -148,41 +148,47 @@ Judgement judge(const std::vector<PlannedFault>& plan, const robot::Description&
   // Counters over controller lifetimes (in arrival order): a restarted controller counts from 0.
   const std::vector<StatusSample>& arrival = t.status;
   std::set<int64_t> sessions;
-  int64_t seg_cycles = 0, seg_overruns = 0;
+  StatusSample segment;  // the newest counters of the current controller run
+  const auto add_segment = [&j](const StatusSample& last) {
+    j.cycles += last.cycles, j.overruns += last.overruns, j.skipped_periods += last.skipped_periods;
+  };
   for (std::size_t i = 0; i < arrival.size(); ++i) {
     if (i > 0 && arrival[i].cycles < arrival[i - 1].cycles) {
-      j.cycles += seg_cycles, j.overruns += seg_overruns;
+      add_segment(segment);
       ++j.controller_restarts;
     }
-    seg_cycles = arrival[i].cycles, seg_overruns = arrival[i].overruns;
+    segment = arrival[i];
     if (i > 0 && arrival[i - 1].mode == C::MODE_RUNNING && arrival[i].mode == C::MODE_HOLD)
       ++j.holds;
     if (arrival[i].mode == C::MODE_RUNNING) sessions.insert(arrival[i].session_id);
   }
-  j.cycles += seg_cycles, j.overruns += seg_overruns;
+  add_segment(segment);
   j.sessions = static_cast<int64_t>(sessions.size());
 
   // Each status is dated by the cycle it reports, not by its publication: the comms thread that
   // publishes it can be descheduled for hundreds of ms on this VM while the RT thread runs on.
-  // Cycle k of a controller run ran at start + k periods (absolute deadlines, late cycles are
-  // never skipped: deadline_clock.hpp); start = min(utime - cycles x period) over the run.
+  // A status after k cycles and d dropped deadlines of a controller run was made at start +
+  // (k + d) periods (absolute deadlines: deadline_clock.hpp); start = min(utime - (k + d) x
+  // period) over the run.
   std::vector<StatusSample> s = t.status;
   const double period_us = 1e6 / robot.rates.control_hz;
+  const auto periods_us = [period_us](const StatusSample& x) {
+    return static_cast<int64_t>(
+        std::llround(static_cast<double>(x.cycles + x.skipped_periods) * period_us));
+  };
   for (std::size_t i = 0; i < s.size();) {
     std::size_t end = i + 1;
     while (end < s.size() && s[end].cycles >= s[end - 1].cycles) ++end;
     // Locally (+-500 statuses, ~5 s): the reported count falls behind the RT loop's when the
     // comms thread stalls for seconds and its sample ring overflows.
     std::vector<int64_t> offset(end - i), local(end - i);
-    for (std::size_t k = i; k < end; ++k)
-      offset[k - i] = s[k].utime - static_cast<int64_t>(std::llround(s[k].cycles * period_us));
+    for (std::size_t k = i; k < end; ++k) offset[k - i] = s[k].utime - periods_us(s[k]);
     for (std::size_t k = 0; k < offset.size(); ++k) {
       const std::size_t lo = k > 500 ? k - 500 : 0, hi = std::min(offset.size(), k + 501);
       local[k] = *std::min_element(offset.begin() + static_cast<std::ptrdiff_t>(lo),
                                    offset.begin() + static_cast<std::ptrdiff_t>(hi));
     }
-    for (std::size_t k = i; k < end; ++k)
-      s[k].utime = local[k - i] + static_cast<int64_t>(std::llround(s[k].cycles * period_us));
+    for (std::size_t k = i; k < end; ++k) s[k].utime = local[k - i] + periods_us(s[k]);
     i = end;
   }
   std::stable_sort(s.begin(), s.end(),

@@ -26,6 +26,7 @@ struct StatusSample {
   int64_t session_id = 0;
   int64_t cycles = 0;
   int64_t overruns = 0;
+  int64_t skipped_periods = 0;  // deadlines dropped after late wake-ups (deadline_clock.hpp)
 };
 
 // One observation_t (OBS, policy rate).
@@ -111,6 +112,7 @@ struct Judgement {
   int64_t excused_readings = 0;  // excesses in readings an injected fault falsified (JudgeOptions)
   int64_t cycles = 0;            // controller cycles, summed over controller restarts
   int64_t overruns = 0;          // likewise
+  int64_t skipped_periods = 0;   // likewise
   int64_t holds = 0;     // RUNNING -> HOLD (the host was late), recovered by the host's resume
   int64_t sessions = 0;  // distinct sessions seen RUNNING
   int64_t controller_restarts = 0;

@@ -187,13 +187,14 @@ TEST_F(Judge, LimitExcessesAreViolationsExceptTheSpikedReading) {
 }
 
 TEST_F(Judge, CyclesAndOverrunsAddUpOverControllerRestarts) {
-  t.status.push_back({kT0 + 1, C::MODE_RUNNING, 0, 1, 1000, 2});
-  t.status.push_back({kT0 + 2, C::MODE_RUNNING, 0, 1, 5000, 7});
-  t.status.push_back({kT0 + 3, C::MODE_INIT, 0, 0, 10, 0});  // restarted
-  t.status.push_back({kT0 + 4, C::MODE_IDLE, 0, 0, 3000, 1});
+  t.status.push_back({kT0 + 1, C::MODE_RUNNING, 0, 1, 1000, 2, 3});
+  t.status.push_back({kT0 + 2, C::MODE_RUNNING, 0, 1, 5000, 7, 9});
+  t.status.push_back({kT0 + 3, C::MODE_INIT, 0, 0, 10, 0, 0});  // restarted
+  t.status.push_back({kT0 + 4, C::MODE_IDLE, 0, 0, 3000, 1, 4});
   const auto j = judge({}, d, t);
   EXPECT_EQ(j.cycles, 8000);
   EXPECT_EQ(j.overruns, 8);
+  EXPECT_EQ(j.skipped_periods, 13);
   EXPECT_EQ(j.controller_restarts, 1);
 }
 
@@ -260,6 +261,21 @@ TEST_F(Judge, AStalledStatusPublisherDoesNotMakeAReactionLateButAProvenLateOneIs
   j = judge({{"encoder_spike", 20.0, 0.2, 0.1, "wrist"}}, d, t);
   EXPECT_FALSE(j.faults[0].ok) << j.faults[0].observed;
   EXPECT_NEAR(j.faults[0].reaction_ms_at_least, 100, 1);
+}
+
+TEST_F(Judge, AStatusIsDatedByItsCyclesPlusTheDeadlinesTheControllerDropped) {
+  // As above, but the RT thread dropped 50 deadlines before the burst (deadline_clock.hpp): a
+  // status reporting 20 120 cycles and 50 dropped periods was made at 20.17 s, not 20.12 s.
+  status(0, 19.95, C::MODE_RUNNING, 0, 5);
+  for (int k = 0; k < 30; ++k) {
+    const int64_t cycles = 20'120 + k;
+    t.status.push_back({kT0 + 20'170'000 + k * 1'000, C::MODE_FAULT, bit(17), 5, cycles, 1, 50});
+  }
+  status(20.2, 21, C::MODE_IDLE);
+  status(21, 30, C::MODE_RUNNING, 0, 6);
+  const auto j = judge({{"encoder_spike", 20.0, 0.2, 0.1, "wrist"}}, d, t);
+  EXPECT_TRUE(j.faults[0].ok) << j.faults[0].observed;
+  EXPECT_NEAR(j.faults[0].reaction_ms, 170, 1);
 }
 
 }  // namespace

@@ -32,7 +32,8 @@ LogStats read_logs(const std::vector<std::string>& files, const robot::Descripti
           ++stats.undecodable;
           continue;
         }
-        out.status.push_back({m.utime, m.mode, m.fault_bits, m.session_id, m.cycles, m.overruns});
+        out.status.push_back({m.utime, m.mode, m.fault_bits, m.session_id, m.cycles, m.overruns,
+                              m.skipped_periods});
       } else if (ev->channel == obs_ch) {
         observation_t m;
         if (m.decode(data, 0, size) < 0) {

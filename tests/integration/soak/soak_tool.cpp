@@ -233,7 +233,8 @@ int judge(const robot::Description& d, const JudgeArgs& a) {
   o << "{\"minutes\": " << json_num(a.minutes) << ", \"wall_s\": " << json_num(a.wall_s)
     << ", \"family\": " << json_str(a.family) << ", \"robot\": " << json_str(d.id)
     << ", \"seed\": " << a.seed << ",\n  \"cycles\": " << j.cycles
-    << ", \"overruns\": " << j.overruns << ", \"controller_restarts\": " << j.controller_restarts
+    << ", \"overruns\": " << j.overruns << ", \"skipped_periods\": " << j.skipped_periods
+    << ", \"controller_restarts\": " << j.controller_restarts
     << ", \"host_restarts\": " << a.host_restarts << ", \"sessions\": " << j.sessions
     << ", \"holds\": " << j.holds << ",\n  \"faults_injected\": " << injected << ", \"faults_ok\": "
     << std::count_if(j.faults.begin(), j.faults.end(), [](const auto& v) { return v.ok; })

@@ -74,6 +74,14 @@ class PincerFamily final : public TaskFamily {
     max_opening_delta_rad_ = config.number("action.max_opening_delta_rad", 0.0, 1.0);
     max_ee_delta_m_ = config.number("action.max_ee_delta_m", 0.0, 0.1);
     max_yaw_delta_rad_ = config.number("action.max_yaw_delta_rad", 0.0, 0.5);
+    const std::size_t errors_before = config.errors().size();
+    const std::vector<double> wrist = config.numbers("action.yaw_wrist_range_rad", 2, -M_PI, M_PI);
+    if (config.errors().size() == errors_before && !(wrist[0] < wrist[1])) {
+      std::string value = "[";
+      value.append(json_number(wrist[0])).append(", ").append(json_number(wrist[1])).append("]");
+      config.fail("action.yaw_wrist_range_rad", value, "must be [min, max] with min < max");
+    }
+    yaw_wrist_range_rad_ = {wrist[0], wrist[1]};
 
     const std::vector<double> closed = config.numbers("drawer.closed_xy_m", 2, -1.0, 1.0);
     interior_closed_xy_ = {closed[0], closed[1]};
@@ -273,7 +281,7 @@ class PincerFamily final : public TaskFamily {
                                  : task == kGrasp && grasp_aim_rate_rad_ > 0
                                      ? aim_at_block(obs)
                                      : max_yaw_delta_rad_ * u[3];
-    const double w[3] = {0.0, 0.0, yaw_delta_rad};
+    const double w[3] = {0.0, 0.0, within_wrist_range(obs, yaw_delta_rad)};
     rotate_quat_world(obs.ee_quat, w, out.ee_quat_target);
     out.enable_mask = box.enable_mask;
     return out;
@@ -286,6 +294,18 @@ class PincerFamily final : public TaskFamily {
                         " joints, the robot " + robot_file_ +
                         " has 4 (shoulder, elbow, wrist, pincer): wrong robot for this family?");
     }
+  }
+  // The yaw turns the wrist only as far as action.yaw_wrist_range_rad: a yaw that would turn it
+  // further out is cut to what is left (0 at or beyond the edge), and a turn back in is kept.
+  // Why: at its stop the IK locks the wrist and turns the pincer with shoulder and elbow
+  // instead. Policies whose yaw action sat at -0.3..-0.8 for 20k steps (runs Z5, Z7, Z10)
+  // thereby drove the elbow onto its straight-arm stop as well, with the wrist at -1.97; the
+  // shoulder alone then moves the site on a circle, and none of them reached the block again.
+  double within_wrist_range(const observation_t& obs, double yaw_delta_rad) const {
+    const double wrist_rad = obs.q[2];
+    const double lo = std::min(0.0, yaw_wrist_range_rad_[0] - wrist_rad);
+    const double hi = std::max(0.0, yaw_wrist_range_rad_[1] - wrist_rad);
+    return std::clamp(yaw_delta_rad, lo, hi);
   }
   // Scripted aim of the grasp (tasks.grasp.aim_rate_rad > 0): the yaw turns toward the block,
   // at most aim_rate_rad per step, and holds once the block is within kAimHold_m of the site
@@ -341,6 +361,7 @@ class PincerFamily final : public TaskFamily {
   std::array<double, 2> center_m_{};
   double table_z_m_ = 0;
   double max_opening_delta_rad_ = 0, max_ee_delta_m_ = 0, max_yaw_delta_rad_ = 0;
+  std::array<double, 2> yaw_wrist_range_rad_{};
   std::array<double, 2> interior_closed_xy_{}, handle_closed_xy_{}, axis_{1, 0};
   std::array<double, 2> interior_half_uv_{};
   double grasp_w_reach_ = 0, grasp_w_align_ = 0, grasp_w_close_ = 0, grasp_close_near_m_ = 0;

@@ -16,6 +16,7 @@ struct CycleSample {
   float wakeup_latency_us = 0;  // wake-up time minus the deadline (realtime clock), 0 in lockstep
   float compute_us = 0;         // wake-up to commands written
   bool overrun = false;         // commands written after the next deadline
+  int64_t skipped_periods = 0;  // deadlines dropped after this cycle's late wake-up
 };
 
 struct Summary {
@@ -52,6 +53,7 @@ class CycleStats {
   int64_t interval_cycles() const { return period_.count(); }
   int64_t cycles() const { return cycles_; }
   int64_t overruns() const { return overruns_; }
+  int64_t skipped_periods() const { return skipped_periods_; }
 
  private:
   Histogram period_;
@@ -59,6 +61,7 @@ class CycleStats {
   Histogram compute_;
   int64_t cycles_ = 0;
   int64_t overruns_ = 0;
+  int64_t skipped_periods_ = 0;
 };
 
 }  // namespace mtrf::rt

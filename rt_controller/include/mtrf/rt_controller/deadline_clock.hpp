@@ -1,8 +1,12 @@
 #pragma once
 // Absolute-deadline pacing for the realtime loop (DESIGN.md §4): sleeps with clock_nanosleep on
 // CLOCK_MONOTONIC and TIMER_ABSTIME to each deadline, so the period never accumulates the
-// loop's own compute time; a late cycle is reported (never skipped): the next deadline stays
-// one period after the previous one.
+// loop's own compute time. A cycle that wakes late runs at once and is reported (its lateness
+// is the caller's to judge); the deadlines it woke past are dropped, not run back to back: the
+// next deadline is the first period boundary after the wake-up. Why: cycles run back to back
+// find no motor replies (the motors answer once per bus period), so a stall of 3-5 periods,
+// which the deadline monitor tolerates, turned into a reply_timeout FAULT (30-minute soak: the
+// FAULTs no sim_bridge stall explained followed controller wake-ups 4.8-5.9 ms late).
 
 #include <cstdint>
 #include <time.h>
@@ -18,8 +22,9 @@ inline int64_t monotonic_now_ns() {
 class DeadlineClock {
  public:
   struct Tick {
-    int64_t deadline_ns;  // when this cycle should have started
-    int64_t wake_ns;      // when it did
+    int64_t deadline_ns;      // when this cycle should have started
+    int64_t wake_ns;          // when it did
+    int64_t skipped_periods;  // deadlines after this one that had passed too, dropped
     int64_t latency_ns() const { return wake_ns - deadline_ns; }
   };
 
@@ -33,8 +38,12 @@ class DeadlineClock {
     ts.tv_nsec = deadline_ns_ % 1'000'000'000;
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
     }
-    const Tick t{deadline_ns_, monotonic_now_ns()};
+    Tick t{deadline_ns_, monotonic_now_ns(), 0};
     deadline_ns_ += period_ns_;
+    if (t.wake_ns >= deadline_ns_) {
+      t.skipped_periods = (t.wake_ns - deadline_ns_) / period_ns_ + 1;
+      deadline_ns_ += t.skipped_periods * period_ns_;
+    }
     return t;
   }
   int64_t period_ns() const { return period_ns_; }

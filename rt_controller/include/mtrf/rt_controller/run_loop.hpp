@@ -3,8 +3,10 @@
 //
 // Realtime (robot, or sim paced by the wall clock): an RT thread sleeps to absolute deadlines
 // (clock_nanosleep, CLOCK_MONOTONIC, TIMER_ABSTIME), steps the controller and pushes its timing;
-// overruns are counted, never skipped. The calling thread runs the comms side: LCM in, STATE and
-// CTRL_STATUS at the status rate, OBS at the policy rate (wall clock).
+// a late cycle is counted as an overrun, and the deadlines it woke past are dropped and counted
+// (controller_status_t.skipped_periods), not run back to back. The calling thread runs the
+// comms side: LCM in, STATE and CTRL_STATUS at the status rate, OBS at the policy rate (wall
+// clock).
 //
 // Lockstep (sim only, deterministic): one thread; the virtual bus is the clock. Each cycle
 // steps the controller (commands go out), then waits for every bus's reply batch; time advances
