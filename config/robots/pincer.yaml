@@ -59,13 +59,14 @@ joints:
     node_id: 1
     home_rad: 0.0
     limits:
-      # A little over half a turn each way (soft range +-3.15 rad), so every place a block can
-      # rest is graspable from the elbow-positive branch with every joint >= 0.1 rad inside its
-      # soft range. At +-2.6 rad, 16 % of them (the back of the arena, every radius) were not:
-      # there the pincer reached a block only with shoulder, elbow and wrist all on their soft
-      # limits, the pose reset-free training jammed in (docs/training.md "Pincer", third round).
-      position_min_rad: -3.2
-      position_max_rad: 3.2
+      # A full turn each way (soft range +-6.25 rad: a multi-turn servo, the wrist's and
+      # pincer's cables through a slip ring). At +-2.6 rad 16 % of the places a block can rest
+      # (the back of the arena) were graspable only with shoulder, elbow and wrist on their
+      # soft limits; at +-3.2 rad every place was, but a block just across the back from where
+      # the arm had wound to was reachable only the long way round, and the learned policy
+      # pushed on into the shoulder's stop instead (runs Z8, Q3; docs/training.md "Pincer").
+      position_min_rad: -6.3
+      position_max_rad: 6.3
       soft_margin_rad: 0.05
       velocity_rad_s: 2.0
       acceleration_rad_s2: 32.0
