@@ -19,7 +19,7 @@ action:
   # The yaw action turns the pincer only while the wrist stays inside this range (its soft range
   # is +-1.95 rad, config/robots/pincer.yaml): at the wrist's stop the controller's IK turns the
   # pincer with shoulder and elbow instead, and a policy pushing yaw there drove the elbow onto
-  # its stop too, a pose no site delta got out of (runs Z5, Z7, Z10, docs/training.md "Pincer").
+  # its stop too, a pose no site delta got out of (runs Z7, Z10, docs/training.md "Pincer").
   yaw_wrist_range_rad: [-1.8, 1.8]
 
 # The drawer (models/scenes/pincer_drawer.xml, docs/models.md): body `drawer` is the interior's

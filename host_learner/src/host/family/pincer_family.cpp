@@ -298,9 +298,9 @@ class PincerFamily final : public TaskFamily {
   // The yaw turns the wrist only as far as action.yaw_wrist_range_rad: a yaw that would turn it
   // further out is cut to what is left (0 at or beyond the edge), and a turn back in is kept.
   // Why: at its stop the IK locks the wrist and turns the pincer with shoulder and elbow
-  // instead. Policies whose yaw action sat at -0.3..-0.8 for 20k steps (runs Z5, Z7, Z10)
+  // instead. Policies whose mean yaw action sat at -0.2..-0.8 for 20k steps (runs Z7, Z10)
   // thereby drove the elbow onto its straight-arm stop as well, with the wrist at -1.97; the
-  // shoulder alone then moves the site on a circle, and none of them reached the block again.
+  // shoulder alone then moves the site on a circle, and neither reached the block again.
   double within_wrist_range(const observation_t& obs, double yaw_delta_rad) const {
     const double wrist_rad = obs.q[2];
     const double lo = std::min(0.0, yaw_wrist_range_rad_[0] - wrist_rad);
