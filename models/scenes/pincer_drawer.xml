@@ -21,16 +21,6 @@
   <default>
     <default class="pd_static">
       <geom contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001" rgba="0.55 0.45 0.35 1"/>
-      <!-- Walls, corner cuts and the base collar: smooth (sliding friction 0.2, as lacquered
-           wood or acrylic), and priority 1 makes a contact with them take the wall's friction
-           rather than the larger of the two (the fingers' 1.0). Why: with 0.8-1.0 a pincer
-           pressed against a wall stuck there, since each policy step's target is the measured
-           pose plus <= 1 cm, too little force to slide along it (runs Q1, Q2, docs/training.md
-           "Pincer": the site 12 cm from a block at the left wall for 15k steps, moving 0.2 mm
-           per step for requests of 3-4 mm, sideways requests uncorrelated with its motion). -->
-      <default class="pd_wall">
-        <geom friction="0.2 0.005 0.0001" priority="1"/>
-      </default>
     </default>
     <default class="pd_drawer">
       <geom type="box" contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
@@ -56,29 +46,29 @@
          between the drawer's back and the front-left cut. -->
     <geom class="pd_static" name="table" type="box" pos="0 0 -0.025" size="0.6 0.6 0.025"
           rgba="0.75 0.7 0.6 1"/>
-    <geom class="pd_wall" name="wall_back" type="box" pos="-0.39 0 0.1" size="0.01 0.40 0.1"/>
-    <geom class="pd_wall" name="wall_front" type="box" pos="0.46 0 0.1" size="0.01 0.40 0.1"/>
-    <geom class="pd_wall" name="wall_left" type="box" pos="0.03 0.39 0.1" size="0.43 0.01 0.1"/>
-    <geom class="pd_wall" name="wall_right" type="box" pos="0.03 -0.39 0.1" size="0.43 0.01 0.1"/>
+    <geom class="pd_static" name="wall_back" type="box" pos="-0.39 0 0.1" size="0.01 0.40 0.1"/>
+    <geom class="pd_static" name="wall_front" type="box" pos="0.46 0 0.1" size="0.01 0.40 0.1"/>
+    <geom class="pd_static" name="wall_left" type="box" pos="0.03 0.39 0.1" size="0.43 0.01 0.1"/>
+    <geom class="pd_static" name="wall_right" type="box" pos="0.03 -0.39 0.1" size="0.43 0.01 0.1"/>
     <!-- Collar round the robot's base, 0.04 m high (the block's height; the links pass over it,
          the fingers do not): a block pushed toward the base stops with its centre >= 0.14 m out.
          Nearer in, the pincer cannot point at it (the elbow's stop keeps the wrist >= 0.093 m
          from the shoulder), and reset-free training left it there for good (docs/training.md
          "Pincer"). -->
-    <geom class="pd_wall" name="base_collar" type="cylinder" pos="0 0 0.02" size="0.12 0.02"/>
+    <geom class="pd_static" name="base_collar" type="cylinder" pos="0 0 0.02" size="0.12 0.02"/>
     <!-- Corner cuts: inner face at distance d from the base along the diagonal (d + 0.01 to the
          box centre), long enough to meet both walls. -->
-    <geom class="pd_wall" name="wall_corner_back_left" type="box" pos="-0.2546 0.2546 0.1"
+    <geom class="pd_static" name="wall_corner_back_left" type="box" pos="-0.2546 0.2546 0.1"
           euler="0 0 -0.785398" size="0.01 0.2 0.1"/>
-    <geom class="pd_wall" name="wall_corner_back_right" type="box" pos="-0.2546 -0.2546 0.1"
+    <geom class="pd_static" name="wall_corner_back_right" type="box" pos="-0.2546 -0.2546 0.1"
           euler="0 0 0.785398" size="0.01 0.2 0.1"/>
-    <geom class="pd_wall" name="wall_corner_front_left" type="box" pos="0.2899 0.2899 0.1"
+    <geom class="pd_static" name="wall_corner_front_left" type="box" pos="0.2899 0.2899 0.1"
           euler="0 0 0.785398" size="0.01 0.2 0.1"/>
     <!-- Filler between the front-left cut, the front wall and the drawer's back (>= 7 mm behind
          it): closes the pocket there, 0.40-0.45 m out. -->
-    <geom class="pd_wall" name="wall_behind_drawer" type="box" pos="0.4175 0.09 0.1"
+    <geom class="pd_static" name="wall_behind_drawer" type="box" pos="0.4175 0.09 0.1"
           size="0.0325 0.09 0.1"/>
-    <geom class="pd_wall" name="wall_corner_front_right" type="box" pos="0.2758 -0.2758 0.1"
+    <geom class="pd_static" name="wall_corner_front_right" type="box" pos="0.2758 -0.2758 0.1"
           euler="0 0 -0.785398" size="0.01 0.22 0.1"/>
     <site name="arena_site" type="box" pos="0 0 0.06" size="0.45 0.45 0.06" rgba="0 1 0 0.1" group="4"/>
 
