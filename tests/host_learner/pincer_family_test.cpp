@@ -53,7 +53,7 @@ TEST_F(PincerFamilyTest, ThreeTasksInACycleWithFillDrawerForward) {
             (std::vector<std::string>{"grasp", "fill_drawer", "pull_open"}));
   EXPECT_EQ(family_->forward_task(), task("fill_drawer"));
   for (int t = 0; t < 3; ++t) EXPECT_FALSE(family_->is_perturbation(t));
-  EXPECT_EQ(family_->obs_dim(), 24);
+  EXPECT_EQ(family_->obs_dim(), 32);
   EXPECT_EQ(family_->act_dim(), 4);
   EXPECT_EQ(family_->robot_file(), "config/robots/pincer.yaml");
   EXPECT_EQ(family_->scene_file(), "models/scenes/pincer_drawer.xml");
@@ -199,15 +199,17 @@ TEST_F(PincerFamilyTest, StateReadsTheDrawerFromSceneBodiesAndTheOpeningFromTheL
   EXPECT_THROW(family_->state(wrong, bodies), FamilyError);
 }
 
-TEST_F(PincerFamilyTest, ActionMovesInThePlaneAtTheMeasuredHeight) {
+TEST_F(PincerFamilyTest, ActionMovesInThePincersFrameInThePlaneAtTheMeasuredHeight) {
   const observation_t obs = pincer_observation();
   const std::vector<float> a = {1.0F, 0.5F, -0.5F, 2.0F};
   const action_t r = family_->action(task("grasp"), obs, a, 0);
   ASSERT_EQ(r.n_hand, 1);
   ASSERT_EQ(r.hand_q_target.size(), 1u);
   EXPECT_NEAR(r.hand_q_target[0], 0.4, 1e-12);
-  EXPECT_NEAR(r.ee_pos_target[0], 0.305, 1e-12);
-  EXPECT_NEAR(r.ee_pos_target[1], 0.095, 1e-12);
+  // 5 mm ahead and 5 mm to the right of the pincer, which points at yaw 0.5.
+  const double c = std::cos(0.5), sn = std::sin(0.5);
+  EXPECT_NEAR(r.ee_pos_target[0], 0.3 + 0.005 * (c + sn), 1e-12);
+  EXPECT_NEAR(r.ee_pos_target[1], 0.1 + 0.005 * (sn - c), 1e-12);
   EXPECT_NEAR(r.ee_pos_target[2], 0.045, 1e-12);
   // Yaw 0.5 + 0.05 (a[3] clipped to 1) about world z.
   EXPECT_NEAR(r.ee_quat_target[0], std::cos(0.275), 1e-12);
@@ -253,7 +255,8 @@ TEST(PincerAim, GraspYawTurnsTowardTheBlockAndHoldsOnceItIsBetweenTheFingers) {
   const action_t aimed = family->action(grasp, obs, a, 0);
   EXPECT_NEAR(aimed.ee_quat_target[0], std::cos(0.35), 1e-12);
   EXPECT_NEAR(aimed.ee_quat_target[3], std::sin(0.35), 1e-12);
-  EXPECT_NEAR(aimed.ee_pos_target[0], 0.305, 1e-12);  // the site still follows the policy
+  // The site still follows the policy: 5 mm ahead, 5 mm right of the measured yaw 0.5.
+  EXPECT_NEAR(aimed.ee_pos_target[0], 0.3 + 0.005 * (std::cos(0.5) + std::sin(0.5)), 1e-12);
   // Within 3 cm of the site the block is between the fingers: the yaw holds.
   observation_t near = obs;
   near.object_pos[0] = 0.32;
@@ -267,7 +270,8 @@ TEST(PincerAim, GraspYawTurnsTowardTheBlockAndHoldsOnceItIsBetweenTheFingers) {
 TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
   TaskState s = at({0.1, 0.2}, {0.0, 0.1}, 0.3, 0.05);
   s.hand_q_rad = {0.3, 0.1, 1.2, -0.4};
-  std::vector<float> f(24);
+  s.wrist_rot_x_rad = M_PI / 2;  // the pincer points along world +y
+  std::vector<float> f(32);
   family_->features(s, f);
   EXPECT_FLOAT_EQ(f[0], 0.1F);
   EXPECT_FLOAT_EQ(f[10], 0.3F);
@@ -284,6 +288,17 @@ TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
   family_->features(s, f);
   EXPECT_FLOAT_EQ(f[20], 0.5F);
   EXPECT_FLOAT_EQ(f[23], 2.0F);
+  // In the pincer's frame (ahead = world +y, left = world -x): the block minus the grasp point
+  // 1.5 cm ahead of the site, (0.1, 0.2) - (0.0, 0.115); the block's yaw 0 is -pi/2 from the
+  // pincer's; the handle minus the hand; the closed interior (0.33, -0.06) minus the block.
+  EXPECT_NEAR(f[24], 0.085F, 1e-6);
+  EXPECT_NEAR(f[25], -0.1F, 1e-6);
+  EXPECT_NEAR(f[26], -1.0F, 1e-6);
+  EXPECT_NEAR(f[27], 0.0F, 1e-6);
+  EXPECT_NEAR(f[28], static_cast<float>(handle[1] - 0.1), 1e-6);
+  EXPECT_NEAR(f[29], static_cast<float>(-handle[0]), 1e-6);
+  EXPECT_NEAR(f[30], -0.26F, 1e-6);
+  EXPECT_NEAR(f[31], -0.23F, 1e-6);
   // A state with the opening only (as from a CSV row) has no arm joints to observe.
   s.hand_q_rad = {0.3};
   EXPECT_THROW(family_->features(s, f), FamilyError);

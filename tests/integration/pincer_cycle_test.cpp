@@ -111,8 +111,11 @@ class PincerStack {
     const double dx = (xy[0] - state_.hand_pos_m[0]) / kEeScale_m;
     const double dy = (xy[1] - state_.hand_pos_m[1]) / kEeScale_m;
     const double shrink = std::max(1.0, std::hypot(dx, dy));
-    return {unit((opening - state_.hand_q_rad[0]) / kOpeningScale_rad), unit(dx / shrink),
-            unit(dy / shrink), unit(wrap(yaw - state_.wrist_rot_x_rad) / kYawScale_rad)};
+    // The family's planar step is ahead and to the left of the pincer.
+    const double c = std::cos(state_.wrist_rot_x_rad), sn = std::sin(state_.wrist_rot_x_rad);
+    const double ahead = (c * dx + sn * dy) / shrink, left = (-sn * dx + c * dy) / shrink;
+    return {unit((opening - state_.hand_q_rad[0]) / kOpeningScale_rad), unit(ahead), unit(left),
+            unit(wrap(yaw - state_.wrist_rot_x_rad) / kYawScale_rad)};
   }
   double distance_to(std::array<double, 2> xy) const {
     return std::hypot(xy[0] - state_.hand_pos_m[0], xy[1] - state_.hand_pos_m[1]);

@@ -60,7 +60,7 @@ const std::vector<std::string>& pincer_groups() {
 class PincerFamily final : public TaskFamily {
  public:
   static constexpr int kJoints = 4;  // shoulder, elbow, wrist, pincer
-  static constexpr int kObsDim = 24;
+  static constexpr int kObsDim = 32;
   static constexpr int kActDim = 4;
   static constexpr int kArmBit = 0;
   static constexpr int kPincerBit = 1;
@@ -140,7 +140,7 @@ class PincerFamily final : public TaskFamily {
   void features(const TaskState& s, std::span<float> out) const override {
     if (out.size() != static_cast<std::size_t>(kObsDim) || s.hand_q_rad.size() != 4) {
       throw FamilyError(
-          "family 'pincer': features needs 24 values and a state with 4 joints (opening, "
+          "family 'pincer': features needs 32 values and a state with 4 joints (opening, "
           "shoulder, elbow, wrist)");
     }
     std::size_t k = 0;
@@ -166,6 +166,22 @@ class PincerFamily final : public TaskFamily {
     // step's motion than with its own). Absent in CSV states: zeros.
     for (std::size_t j = 0; j < 4; ++j) {
       put(j < s.joint_qd_rad_s.size() ? s.joint_qd_rad_s[j] : 0.0);
+    }
+    // Each task's goal in the pincer's frame (ahead, left), the frame of the planar action: the
+    // same grasp is then the same features and the same action wherever the block lies. With the
+    // goals in world axes only, runs Q1-Q8 learned the block where it lay and none reached it
+    // again once fill_drawer had moved it (docs/training.md "Pincer", fifth round).
+    const double yaw = s.wrist_rot_x_rad;
+    const auto grasp = grasp_xy(s);
+    for (double v : to_pincer(yaw, {s.obj_pos_m[0] - grasp[0], s.obj_pos_m[1] - grasp[1]})) put(v);
+    put(std::sin(s.obj_rot_rad[2] - yaw));
+    put(std::cos(s.obj_rot_rad[2] - yaw));
+    for (double v : to_pincer(yaw, {handle[0] - s.hand_pos_m[0], handle[1] - s.hand_pos_m[1]})) {
+      put(v);
+    }
+    for (double v : to_pincer(yaw, {interior_closed_xy_[0] - s.obj_pos_m[0],
+                                    interior_closed_xy_[1] - s.obj_pos_m[1]})) {
+      put(v);
     }
   }
 
@@ -274,8 +290,13 @@ class PincerFamily final : public TaskFamily {
     action_t out{};
     out.n_hand = 1;
     out.hand_q_target = {obs.q.back() + (pincer ? max_opening_delta_rad_ * u[0] : 0.0)};
-    out.ee_pos_target[0] = obs.ee_pos[0] + (arm ? max_ee_delta_m_ * u[1] : 0.0);
-    out.ee_pos_target[1] = obs.ee_pos[1] + (arm ? max_ee_delta_m_ * u[2] : 0.0);
+    // The planar step is given ahead and to the left of the pincer (its measured yaw).
+    const double yaw_rad = quat_to_euler_xyz(obs.ee_quat)[2];
+    const double c = std::cos(yaw_rad), sn = std::sin(yaw_rad);
+    const double ahead_m = arm ? max_ee_delta_m_ * u[1] : 0.0;
+    const double left_m = arm ? max_ee_delta_m_ * u[2] : 0.0;
+    out.ee_pos_target[0] = obs.ee_pos[0] + c * ahead_m - sn * left_m;
+    out.ee_pos_target[1] = obs.ee_pos[1] + sn * ahead_m + c * left_m;
     out.ee_pos_target[2] = obs.ee_pos[2];  // planar robot: the height is not commanded
     const double yaw_delta_rad = !arm ? 0.0
                                  : task == kGrasp && grasp_aim_rate_rad_ > 0
@@ -334,16 +355,25 @@ class PincerFamily final : public TaskFamily {
     return {handle_closed_xy_[0] - axis_[0] * s.drawer_open_m,
             handle_closed_xy_[1] - axis_[1] * s.drawer_open_m};
   }
-  // Grasp point (pincer site + grasp_offset_m along the pincer's axis) to the block centre, xy.
+  // The grasp point: pincer site + grasp_offset_m along the pincer's axis, xy.
+  std::array<double, 2> grasp_xy(const TaskState& s) const {
+    return {s.hand_pos_m[0] + grasp_offset_m_ * std::cos(s.wrist_rot_x_rad),
+            s.hand_pos_m[1] + grasp_offset_m_ * std::sin(s.wrist_rot_x_rad)};
+  }
+  // A world xy vector in the pincer's frame: (ahead along its axis, to its left).
+  static std::array<double, 2> to_pincer(double yaw_rad, std::array<double, 2> v) {
+    const double c = std::cos(yaw_rad), sn = std::sin(yaw_rad);
+    return {c * v[0] + sn * v[1], -sn * v[0] + c * v[1]};
+  }
+  // Grasp point to the block centre, xy.
   double hand_to_block(const TaskState& s) const {
-    const double c = std::cos(s.wrist_rot_x_rad), sn = std::sin(s.wrist_rot_x_rad);
-    return std::hypot(s.hand_pos_m[0] + grasp_offset_m_ * c - s.obj_pos_m[0],
-                      s.hand_pos_m[1] + grasp_offset_m_ * sn - s.obj_pos_m[1]);
+    const auto g = grasp_xy(s);
+    return std::hypot(g[0] - s.obj_pos_m[0], g[1] - s.obj_pos_m[1]);
   }
   // The block centre's offset across the pincer's axis (m, + to the pincer's left).
   double block_across_axis(const TaskState& s) const {
-    const double c = std::cos(s.wrist_rot_x_rad), sn = std::sin(s.wrist_rot_x_rad);
-    return -sn * (s.obj_pos_m[0] - s.hand_pos_m[0]) + c * (s.obj_pos_m[1] - s.hand_pos_m[1]);
+    return to_pincer(s.wrist_rot_x_rad,
+                     {s.obj_pos_m[0] - s.hand_pos_m[0], s.obj_pos_m[1] - s.hand_pos_m[1]})[1];
   }
   double block_to_interior_closed(const TaskState& s) const {
     return std::hypot(s.obj_pos_m[0] - interior_closed_xy_[0],
