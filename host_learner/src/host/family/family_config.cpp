@@ -237,6 +237,18 @@ std::vector<double> FamilyConfig::numbers(const std::string& key, std::size_t n,
   return values;
 }
 
+std::array<double, 2> FamilyConfig::interval(const std::string& key, double lo, double hi) {
+  const std::size_t errors_before = errors_.size();
+  const std::vector<double> v = numbers(key, 2, lo, hi);
+  if (errors_.size() == errors_before && !(v[0] < v[1])) {
+    // Appended piece by piece: "[" + std::string trips g++ 12's -Wrestrict false positive.
+    std::string value = "[";
+    value.append(json_number(v[0])).append(", ").append(json_number(v[1])).append("]");
+    fail(key, value, "must be [min, max] with min < max");
+  }
+  return {v[0], v[1]};
+}
+
 std::string FamilyConfig::text(const std::string& key) {
   const YAML::Node node = lookup(impl_->root, key);
   if (!node.IsDefined()) {

@@ -74,14 +74,7 @@ class PincerFamily final : public TaskFamily {
     max_opening_delta_rad_ = config.number("action.max_opening_delta_rad", 0.0, 1.0);
     max_ee_delta_m_ = config.number("action.max_ee_delta_m", 0.0, 0.1);
     max_yaw_delta_rad_ = config.number("action.max_yaw_delta_rad", 0.0, 0.5);
-    const std::size_t errors_before = config.errors().size();
-    const std::vector<double> wrist = config.numbers("action.yaw_wrist_range_rad", 2, -M_PI, M_PI);
-    if (config.errors().size() == errors_before && !(wrist[0] < wrist[1])) {
-      std::string value = "[";
-      value.append(json_number(wrist[0])).append(", ").append(json_number(wrist[1])).append("]");
-      config.fail("action.yaw_wrist_range_rad", value, "must be [min, max] with min < max");
-    }
-    yaw_wrist_range_rad_ = {wrist[0], wrist[1]};
+    yaw_wrist_range_rad_ = config.interval("action.yaw_wrist_range_rad", -M_PI, M_PI);
 
     const std::vector<double> closed = config.numbers("drawer.closed_xy_m", 2, -1.0, 1.0);
     interior_closed_xy_ = {closed[0], closed[1]};

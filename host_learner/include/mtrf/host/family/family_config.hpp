@@ -10,6 +10,7 @@
 //
 // A getter that fails returns a harmless placeholder (the range's lower end, zeros, ""), so the
 // caller can go on reading; the placeholder is never used because finish() throws.
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -41,6 +42,8 @@ class FamilyConfig {
   std::vector<double> numbers(const std::string& key, std::size_t n);
   // Same, each in [lo, hi].
   std::vector<double> numbers(const std::string& key, std::size_t n, double lo, double hi);
+  // An interval [min, max]: two numbers, each in [lo, hi], with min < max.
+  std::array<double, 2> interval(const std::string& key, double lo, double hi);
   // A non-empty string.
   std::string text(const std::string& key);
   // A sequence of non-empty strings (may be empty: []).
