@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < cycles; ++i) {
       const rt::DeadlineClock::Tick tick = clock.wait_rt();
       rig.controller->step_rt(tick.wake_ns, 0);
-      if (rt::monotonic_now_ns() > tick.deadline_ns + clock.period_ns()) ++overruns;
+      if (clock.overrun_ns(tick, rt::monotonic_now_ns()) > 0) ++overruns;
       latency_us[i] = static_cast<double>(tick.latency_ns()) / 1000.0;
     }
   });

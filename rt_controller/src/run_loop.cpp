@@ -48,8 +48,7 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
       s.period_us = us(tick.wake_ns - previous_wake);
       s.wakeup_latency_us = us(tick.latency_ns());
       s.compute_us = us(end - tick.wake_ns);
-      // > 0: finished after the deadline that followed its own (dropped deadlines included)
-      lateness = end - (tick.deadline_ns + period_ns);
+      lateness = clock.overrun_ns(tick, end);
       s.overrun = lateness > 0;
       s.skipped_periods = tick.skipped_periods;
       channels.samples.push(s);

@@ -43,5 +43,14 @@ TEST(DeadlineClock, ALateWakeUpDropsTheDeadlinesItWokePastInsteadOfRunningThemBa
   EXPECT_GE(next.wake_ns, next.deadline_ns);
 }
 
+// A cycle may use its whole period: it overruns only when it ends after the next deadline.
+TEST(DeadlineClock, ACycleOverrunsWhenItEndsAfterTheDeadlineFollowingItsOwn) {
+  const DeadlineClock clock(kPeriodNs);
+  const DeadlineClock::Tick t{5'000'000, 5'000'200, 0};
+  EXPECT_EQ(clock.overrun_ns(t, 5'900'000), -100'000);  // inside its period
+  EXPECT_EQ(clock.overrun_ns(t, 6'000'000), 0);         // on the next deadline: not late
+  EXPECT_EQ(clock.overrun_ns(t, 6'000'250), 250);
+}
+
 }  // namespace
 }  // namespace mtrf::rt

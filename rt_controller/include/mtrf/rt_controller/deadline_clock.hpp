@@ -5,8 +5,8 @@
 // is the caller's to judge); the deadlines it woke past are dropped, not run back to back: the
 // next deadline is the first period boundary after the wake-up. Why: cycles run back to back
 // find no motor replies (the motors answer once per bus period), so a stall of 3-5 periods,
-// which the deadline monitor tolerates, turned into a reply_timeout FAULT (30-minute soak: the
-// FAULTs no sim_bridge stall explained followed controller wake-ups 4.8-5.9 ms late).
+// which the deadline monitor tolerates, turned into a reply_timeout FAULT (the soak's finding,
+// docs/operations.md §7).
 
 #include <cstdint>
 #include <time.h>
@@ -45,6 +45,11 @@ class DeadlineClock {
       deadline_ns_ += t.skipped_periods * period_ns_;
     }
     return t;
+  }
+  // > 0: a cycle that ended at end_ns finished after the deadline that followed its own
+  // (dropped deadlines included): an overrun, by this much.
+  int64_t overrun_ns(const Tick& t, int64_t end_ns) const {
+    return end_ns - (t.deadline_ns + period_ns_);
   }
   int64_t period_ns() const { return period_ns_; }
   int64_t next_deadline_ns() const { return deadline_ns_; }
