@@ -136,5 +136,10 @@ joints:
       torque_rate_Nm_s: 20.0
       temperature_max_C: 70.0
     gains:
+      # Near critical damping (zeta 0.9 with the two fingers' 0.004 kg m^2 of armature). At
+      # kd 0.05 (zeta 0.23) a finger freed from a contact with the target 0.2-0.8 rad away
+      # overshot to 4.5+ rad/s, over velocity_limit's 1.5 x 3 rad/s: saturated random actions
+      # of the absolute opening (host_learner/config/families/pincer.yaml) faulted the
+      # controller (PincerSafety.SaturatedRandomActionsNeverFault).
       kp_Nm_per_rad: 3.0
-      kd_Nm_s_per_rad: 0.05
+      kd_Nm_s_per_rad: 0.2

@@ -29,9 +29,10 @@
        into it and reads below the hard range: position_hard_limit FAULT (suspected cause of the
        one at step 9288 of a pincer training run; not reproduced yet). margin 0.01 engages the stop 0.01 rad inside the range and
        solreflimit 0.005 (5 ms, critically damped, >= 2 timesteps) makes it stiff, as the hand's
-       joints in models/dhand_sawyer/robot.xml. The coupling equality keeps MuJoCo's default
-       stiffness: sim_bridge starts the mirror at qpos 0 with the pincer at home (0.4), and a
-       5 ms equality snaps the fingers together fast enough to trip velocity_limit at start. -->
+       joints in models/dhand_sawyer/robot.xml. The coupling equality is as stiff: with MuJoCo's
+       default (20 ms) the mirror finger trailed a fast one, and a finger freed from a contact
+       overshot past velocity_limit (PincerSafety.SaturatedRandomActionsNeverFault). sim_bridge
+       starts the mirror where the equality puts it (satisfy_joint_equalities). -->
   <default>
     <default class="pincer_link">
       <!-- Small hobby-class servos (YAML: 2-6 N·m): reflected gearbox inertia and friction. -->
@@ -86,7 +87,8 @@
   </worldbody>
 
   <equality>
-    <joint name="pincer_coupling" joint1="pincer_mirror" joint2="pincer" polycoef="0 1 0 0 0"/>
+    <joint name="pincer_coupling" joint1="pincer_mirror" joint2="pincer" polycoef="0 1 0 0 0"
+           solref="0.005 1"/>
   </equality>
 
   <!-- YAML joint order, ctrlrange = +-torque_Nm, gear 1 (ctrl in N·m). -->

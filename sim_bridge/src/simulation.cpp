@@ -62,9 +62,19 @@ Simulation::~Simulation() {
 void Simulation::set_home() {
   mj_resetData(model_, data_);
   for (std::size_t j = 0; j < home_.size(); ++j) data_->qpos[qpos_adr_[j]] = home_[j];
-  // Joints outside the robot (e.g. a pincer's mirror finger) follow their equality constraints.
+  satisfy_joint_equalities(*model_, *data_);
   mj_forward(model_, data_);
   read_joints();
+}
+
+void satisfy_joint_equalities(const mjModel& m, mjData& d) {
+  for (int e = 0; e < m.neq; ++e) {
+    if (m.eq_type[e] != mjEQ_JOINT || m.eq_active[e] == 0 || m.eq_obj2id[e] < 0) continue;
+    const int q1 = m.jnt_qposadr[m.eq_obj1id[e]], q2 = m.jnt_qposadr[m.eq_obj2id[e]];
+    const mjtNum* c = m.eq_data + static_cast<std::ptrdiff_t>(e) * mjNEQDATA;
+    const double x = d.qpos[q2] - m.qpos0[q2];
+    d.qpos[q1] = m.qpos0[q1] + c[0] + x * (c[1] + x * (c[2] + x * (c[3] + x * c[4])));
+  }
 }
 
 void Simulation::read_joints() {

@@ -199,13 +199,21 @@ TEST_F(PincerFamilyTest, StateReadsTheDrawerFromSceneBodiesAndTheOpeningFromTheL
   EXPECT_THROW(family_->state(wrong, bodies), FamilyError);
 }
 
-TEST_F(PincerFamilyTest, ActionMovesInThePincersFrameInThePlaneAtTheMeasuredHeight) {
+TEST_F(PincerFamilyTest, ActionSetsTheOpeningAndMovesInThePincersFrameAtTheMeasuredHeight) {
   const observation_t obs = pincer_observation();
   const std::vector<float> a = {1.0F, 0.5F, -0.5F, 2.0F};
   const action_t r = family_->action(task("grasp"), obs, a, 0);
   ASSERT_EQ(r.n_hand, 1);
   ASSERT_EQ(r.hand_q_target.size(), 1u);
-  EXPECT_NEAR(r.hand_q_target[0], 0.4, 1e-12);
+  // The opening is absolute (-1 closed .. +1 open over [0, 0.8] rad) but at most 0.2 rad from
+  // the measured 0.3 rad: +1 (0.8) reaches 0.5, 0 (0.4) is taken as it is, -1 (0) reaches 0.1.
+  EXPECT_NEAR(r.hand_q_target[0], 0.5, 1e-12);
+  const auto opening = [&](float a0) {
+    return family_->action(task("grasp"), obs, std::vector<float>{a0, 0, 0, 0}, 0).hand_q_target[0];
+  };
+  EXPECT_NEAR(opening(0.0F), 0.4, 1e-12);
+  EXPECT_NEAR(opening(-0.5F), 0.2, 1e-12);
+  EXPECT_NEAR(opening(-1.0F), 0.1, 1e-12);
   // 5 mm ahead and 5 mm to the right of the pincer, which points at yaw 0.5.
   const double c = std::cos(0.5), sn = std::sin(0.5);
   EXPECT_NEAR(r.ee_pos_target[0], 0.3 + 0.005 * (c + sn), 1e-12);

@@ -4,8 +4,8 @@
 // UDP multicast inside scripts/netns-run — through the family's own definitions
 // (host_learner/src/host/family/pincer_family.cpp): TaskFamily::state() reads every observation,
 // TaskFamily::success() judges it, and every command is TaskFamily::action() of a hand-computed
-// 4-D action in [-1, 1] (opening delta, planar dx, dy, yaw delta), so the test passes only if the
-// predicates, the action mapping and the scene agree.
+// 4-D action in [-1, 1] (opening, planar step ahead and left, yaw delta), so the test passes
+// only if the predicates, the action mapping and the scene agree.
 //
 // Behaviours:
 // - from the scene's start state the script reaches, in order, grasp success, fill_drawer
@@ -47,8 +47,8 @@ const std::string kRoot = MTRF_SOURCE_DIR;
 constexpr int kPhaseSteps = 100;  // config/robots/pincer.yaml rates.task_phase_steps
 
 // Action scales of host_learner/config/families/pincer.yaml (action.*): the script turns a wanted
-// change into the family's normalized action with them.
-constexpr double kOpeningScale_rad = 0.1, kEeScale_m = 0.01, kYawScale_rad = 0.05;
+// opening (absolute, 0..0.8 rad) or change into the family's normalized action with them.
+constexpr double kOpeningMax_rad = 0.8, kEeScale_m = 0.01, kYawScale_rad = 0.05;
 
 double wrap(double a) {
   return std::remainder(a, 2.0 * M_PI);
@@ -100,7 +100,8 @@ class PincerStack {
                 << " yaw " << state_.wrist_rot_x_rad << " open " << state_.hand_q_rad[0]
                 << " | block " << state_.obj_pos_m[0] << ' ' << state_.obj_pos_m[1] << ' '
                 << state_.obj_pos_m[2] << " | drawer " << state_.drawer_open_m << " | q "
-                << obs_.q[0] << ' ' << obs_.q[1] << ' ' << obs_.q[2] << '\n';
+                << obs_.q[0] << ' ' << obs_.q[1] << ' ' << obs_.q[2] << " | qd " << obs_.qd[0] << ' '
+                << obs_.qd[1] << ' ' << obs_.qd[2] << ' ' << obs_.qd[3] << '\n';
     }
   }
   // The normalized action that moves the site toward (x, y) at yaw `yaw` and the opening toward
@@ -114,7 +115,7 @@ class PincerStack {
     // The family's planar step is ahead and to the left of the pincer.
     const double c = std::cos(state_.wrist_rot_x_rad), sn = std::sin(state_.wrist_rot_x_rad);
     const double ahead = (c * dx + sn * dy) / shrink, left = (-sn * dx + c * dy) / shrink;
-    return {unit((opening - state_.hand_q_rad[0]) / kOpeningScale_rad), unit(ahead), unit(left),
+    return {unit(2.0 * opening / kOpeningMax_rad - 1.0), unit(ahead), unit(left),
             unit(wrap(yaw - state_.wrist_rot_x_rad) / kYawScale_rad)};
   }
   double distance_to(std::array<double, 2> xy) const {
@@ -323,6 +324,7 @@ TEST(PincerSafety, SaturatedRandomActionsNeverFault) {
     }
   } catch (const host::RobotError& e) {
     ADD_FAILURE() << "at step " << stack.steps() << ": " << e.what();
+    stack.monitor().spin(500ms);
   }
   for (const auto& e : stack.monitor().events) std::cout << "event: " << e << '\n';
   EXPECT_EQ(stack.steps(), kSteps);
@@ -358,9 +360,8 @@ TEST(PincerSafety, FingerPressedClosedAgainstTheDrawerStaysInsideItsStop) {
       }
     }
     // Press the left finger against the left side wall (inner face at v = 0.075 m): full speed
-    // along the drawer's +v axis.
-    const auto left = std::array<float, 4>{-1.0F, static_cast<float>(-std::sin(kDrawerYaw)),
-                                           static_cast<float>(std::cos(kDrawerYaw)), 0.0F};
+    // to the left of the pincer, which points along the drawer's axis (+u): along +v.
+    const auto left = std::array<float, 4>{-1.0F, 0.0F, 1.0F, 0.0F};
     for (int k = 0; k < 40; ++k) stack.step(fill, left);
   } catch (const host::RobotError& e) {
     ADD_FAILURE() << "at step " << stack.steps() << ": " << e.what();

@@ -6,7 +6,7 @@
 
 mtrf_add_gtest(sim_models_tests
   SOURCES models_test.cpp
-  LIBS mujoco::mujoco mtrf::robot_description
+  LIBS mujoco::mujoco mtrf::robot_description mtrf::sim_bridge
   LABELS unit
   TIMEOUT 300)
 # --- end models ----------------------------------------------------------------------------------

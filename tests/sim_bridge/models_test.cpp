@@ -17,6 +17,8 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include "mtrf/sim_bridge/simulation.hpp"
+
 #include "mtrf/robot_description/loader.hpp"
 #include "mujoco_test_support.hpp"
 
@@ -94,14 +96,7 @@ void set_home(const mjModel& m, mjData& d, const Description& desc) {
     const int j = joint_id(m, joint.name);  // a missing joint is reported by the YAML check
     if (j >= 0) d.qpos[m.jnt_qposadr[j]] = joint.home_rad;
   }
-  for (int e = 0; e < m.neq; ++e) {
-    if (m.eq_type[e] != mjEQ_JOINT || m.eq_obj2id[e] < 0) continue;
-    const int q1 = m.jnt_qposadr[m.eq_obj1id[e]];
-    const int q2 = m.jnt_qposadr[m.eq_obj2id[e]];
-    const double* c = m.eq_data + e * mjNEQDATA;
-    const double dx = d.qpos[q2] - m.qpos0[q2];
-    d.qpos[q1] = m.qpos0[q1] + c[0] + dx * (c[1] + dx * (c[2] + dx * (c[3] + dx * c[4])));
-  }
+  mtrf::sim::satisfy_joint_equalities(m, d);
   mj_forward(&m, &d);
 }
 
@@ -224,6 +219,7 @@ TEST_P(RobotModelTest, YamlJointPdGainsSettleEveryJointFromAPerturbedStart) {
             : -1.0;
     data_->qpos[adr] += 0.1 * toward_centre;
   }
+  mtrf::sim::satisfy_joint_equalities(*model_, *data_);  // a coupled finger moves with its joint
   mj_forward(model_.get(), data_.get());
   const int steps = static_cast<int>(std::lround(3.0 / model_->opt.timestep));
   double peak_speed_rad_s = 0.0;

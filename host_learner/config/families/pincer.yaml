@@ -13,7 +13,18 @@ arena:
   table_z_m: 0.0
 
 action:
-  max_opening_delta_rad: 0.1  # pincer opening range 0..0.8 rad (config/robots/pincer.yaml)
+  # The opening target is absolute: action -1 closed .. +1 open over this range (the joint's
+  # range, config/robots/pincer.yaml), at most max_opening_step_rad from the measured opening.
+  # It was the measured opening + 0.1 rad x action: from rest a step then closed the pincer by
+  # 0.045 rad, and while it moved (1 rad/s in most states of run R2's policy) the next
+  # observation showed the previous step's action more than its own (action -1: +0.011 rad;
+  # the step after, -0.033). The policy sat open by the block for 8k steps, closing 88 times in
+  # 5700 visits (docs/training.md "Pincer", fifth round). The step bound: a finger held by a
+  # contact while its target is farther away overshoots when freed; at 0.3 rad (and without a
+  # bound) saturated random actions faulted the controller on velocity_limit
+  # (PincerSafety.SaturatedRandomActionsNeverFault), at 0.2 they do not.
+  opening_range_rad: [0.0, 0.8]
+  max_opening_step_rad: 0.2
   max_ee_delta_m: 0.01        # as the hand-arm families: about 1 cm per policy step
   max_yaw_delta_rad: 0.05
   # The yaw action turns the pincer only while the wrist stays inside this range (its soft range

@@ -71,7 +71,8 @@ class PincerFamily final : public TaskFamily {
     const std::vector<double> c = config.numbers("arena.center_m", 2, -5.0, 5.0);
     center_m_ = {c[0], c[1]};
     table_z_m_ = config.number("arena.table_z_m", -2.0, 2.0);
-    max_opening_delta_rad_ = config.number("action.max_opening_delta_rad", 0.0, 1.0);
+    opening_range_rad_ = config.interval("action.opening_range_rad", 0.0, 2.0);
+    max_opening_step_rad_ = config.number("action.max_opening_step_rad", 0.0, 2.0);
     max_ee_delta_m_ = config.number("action.max_ee_delta_m", 0.0, 0.1);
     max_yaw_delta_rad_ = config.number("action.max_yaw_delta_rad", 0.0, 0.5);
     yaw_wrist_range_rad_ = config.interval("action.yaw_wrist_range_rad", -M_PI, M_PI);
@@ -282,7 +283,7 @@ class PincerFamily final : public TaskFamily {
     const bool pincer = (box.enable_mask & (1 << kPincerBit)) != 0;
     action_t out{};
     out.n_hand = 1;
-    out.hand_q_target = {obs.q.back() + (pincer ? max_opening_delta_rad_ * u[0] : 0.0)};
+    out.hand_q_target = {pincer ? opening_target(obs.q.back(), u[0]) : obs.q.back()};
     // The planar step is given ahead and to the left of the pincer (its measured yaw).
     const double yaw_rad = quat_to_euler_xyz(obs.ee_quat)[2];
     const double c = std::cos(yaw_rad), sn = std::sin(yaw_rad);
@@ -308,6 +309,14 @@ class PincerFamily final : public TaskFamily {
                         " joints, the robot " + robot_file_ +
                         " has 4 (shoulder, elbow, wrist, pincer): wrong robot for this family?");
     }
+  }
+  // The opening target: u = -1 closed .. +1 open across action.opening_range_rad, at most
+  // max_opening_step_rad from the measured opening (pincer.yaml says why of both).
+  double opening_target(double measured_rad, double u) const {
+    const double lo = opening_range_rad_[0], hi = opening_range_rad_[1];
+    const double wanted_rad = lo + 0.5 * (u + 1.0) * (hi - lo);
+    return std::clamp(wanted_rad, measured_rad - max_opening_step_rad_,
+                      measured_rad + max_opening_step_rad_);
   }
   // The yaw turns the wrist only as far as action.yaw_wrist_range_rad: a yaw that would turn it
   // further out is cut to what is left (0 at or beyond the edge), and a turn back in is kept.
@@ -383,8 +392,8 @@ class PincerFamily final : public TaskFamily {
   std::string robot_file_, scene_file_, constants_json_;
   std::array<double, 2> center_m_{};
   double table_z_m_ = 0;
-  double max_opening_delta_rad_ = 0, max_ee_delta_m_ = 0, max_yaw_delta_rad_ = 0;
-  std::array<double, 2> yaw_wrist_range_rad_{};
+  double max_opening_step_rad_ = 0, max_ee_delta_m_ = 0, max_yaw_delta_rad_ = 0;
+  std::array<double, 2> opening_range_rad_{}, yaw_wrist_range_rad_{};
   std::array<double, 2> interior_closed_xy_{}, handle_closed_xy_{}, axis_{1, 0};
   std::array<double, 2> interior_half_uv_{};
   double grasp_w_reach_ = 0, grasp_w_align_ = 0, grasp_w_close_ = 0, grasp_close_near_m_ = 0;

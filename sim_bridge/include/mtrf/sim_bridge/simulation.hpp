@@ -24,6 +24,12 @@ struct BodyPose {
   std::array<double, 4> quat_wxyz{1, 0, 0, 0};
 };
 
+// Puts every joint coupled by a joint equality (a pincer's mirror finger) where the equality
+// says, from the joint it follows: MuJoCo's polynomial q1 - q1_ref = sum_k c_k (q2 - q2_ref)^k.
+// Left at its reference (0) with the pincer at home (0.4 rad), the mirror snapped into place
+// at the first steps.
+void satisfy_joint_equalities(const mjModel& m, mjData& d);
+
 class Simulation {
  public:
   Simulation(const std::string& scene_path, const robot::Description& d);
