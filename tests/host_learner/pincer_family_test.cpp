@@ -227,8 +227,8 @@ TEST_F(PincerFamilyTest, ActionSetsTheOpeningAndMovesInThePincersFrameAtTheMeasu
 }
 
 // action.yaw_wrist_range_rad [-1.8, 1.8]: the yaw turns the wrist up to the range's edge, no
-// further out, and always back in.
-TEST_F(PincerFamilyTest, YawStopsAtTheEdgeOfTheWristRangeButTurnsBackIn) {
+// further out, and always back in; beyond the edge it turns back in whatever the action.
+TEST_F(PincerFamilyTest, YawStopsAtTheEdgeOfTheWristRangeAndTurnsBackFromBeyondIt) {
   observation_t obs = pincer_observation();  // yaw 0.5
   const auto yaw_delta = [&](double wrist_rad, float a3) {
     obs.q[2] = wrist_rad;
@@ -237,10 +237,11 @@ TEST_F(PincerFamilyTest, YawStopsAtTheEdgeOfTheWristRangeButTurnsBackIn) {
   };
   EXPECT_NEAR(yaw_delta(1.5, 1.0F), 0.05, 1e-9);    // inside: the full 0.05 rad
   EXPECT_NEAR(yaw_delta(1.78, 1.0F), 0.02, 1e-9);   // cut to the edge
-  EXPECT_NEAR(yaw_delta(1.9, 1.0F), 0.0, 1e-9);     // beyond it: no further out
-  EXPECT_NEAR(yaw_delta(1.9, -1.0F), -0.05, 1e-9);  // but back in
-  EXPECT_NEAR(yaw_delta(-1.97, -1.0F), 0.0, 1e-9);  // the other edge
-  EXPECT_NEAR(yaw_delta(-1.97, 0.5F), 0.025, 1e-9);
+  EXPECT_NEAR(yaw_delta(1.78, -1.0F), -0.05, 1e-9);  // back in: the full step
+  EXPECT_NEAR(yaw_delta(1.9, 1.0F), -0.05, 1e-9);    // beyond it: back in by the most
+  EXPECT_NEAR(yaw_delta(1.82, 0.0F), -0.02, 1e-9);   // ... or to the edge
+  EXPECT_NEAR(yaw_delta(-1.97, -1.0F), 0.05, 1e-9);  // the other edge
+  EXPECT_NEAR(yaw_delta(-1.97, 0.5F), 0.05, 1e-9);
 }
 
 // pincer.yaml with the grasp's scripted aim on (tasks.grasp.aim_rate_rad 0.2; shipped off).

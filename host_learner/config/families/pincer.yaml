@@ -31,6 +31,8 @@ action:
   # is +-1.95 rad, config/robots/pincer.yaml): at the wrist's stop the controller's IK turns the
   # pincer with shoulder and elbow instead, and a policy pushing yaw there drove the elbow onto
   # its stop too, a pose no site delta got out of (runs Z7, Z10, docs/training.md "Pincer").
+  # A wrist beyond the range (taken there by site moves at a held yaw) is turned back in by up
+  # to max_yaw_delta_rad per step (run R3 sat on the wrist's stop for most of 10k steps).
   yaw_wrist_range_rad: [-1.8, 1.8]
 
 # The drawer (models/scenes/pincer_drawer.xml, docs/models.md): body `drawer` is the interior's

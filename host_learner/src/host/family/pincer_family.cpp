@@ -319,16 +319,20 @@ class PincerFamily final : public TaskFamily {
                       measured_rad + max_opening_step_rad_);
   }
   // The yaw turns the wrist only as far as action.yaw_wrist_range_rad: a yaw that would turn it
-  // further out is cut to what is left (0 at or beyond the edge), and a turn back in is kept.
-  // Why: at its stop the IK locks the wrist and turns the pincer with shoulder and elbow
+  // further out is cut to what is left, a turn back in is kept, and a wrist already beyond the
+  // range is turned back in by up to max_yaw_delta_rad per step, whatever the action.
+  // Why the cut: at its stop the IK locks the wrist and turns the pincer with shoulder and elbow
   // instead. Policies whose mean yaw action sat at -0.2..-0.8 for 20k steps (runs Z7, Z10)
   // thereby drove the elbow onto its straight-arm stop as well, with the wrist at -1.97; the
-  // shoulder alone then moves the site on a circle, and neither reached the block again.
+  // shoulder alone then moves the site on a circle, and neither reached the block again. Why
+  // the turn back: the IK serving the site's position at a held yaw also takes the wrist to its
+  // stop, and R3's policy spent 2000-2200 of 2500 steps there with the elbow folded at 2.4-2.5.
   double within_wrist_range(const observation_t& obs, double yaw_delta_rad) const {
     const double wrist_rad = obs.q[2];
-    const double lo = std::min(0.0, yaw_wrist_range_rad_[0] - wrist_rad);
-    const double hi = std::max(0.0, yaw_wrist_range_rad_[1] - wrist_rad);
-    return std::clamp(yaw_delta_rad, lo, hi);
+    const double out_lo = yaw_wrist_range_rad_[0] - wrist_rad;  // > 0: beyond the lower edge
+    const double out_hi = yaw_wrist_range_rad_[1] - wrist_rad;  // < 0: beyond the upper edge
+    return std::clamp(yaw_delta_rad, std::min(out_lo, max_yaw_delta_rad_),
+                      std::max(out_hi, -max_yaw_delta_rad_));
   }
   // Scripted aim of the grasp (tasks.grasp.aim_rate_rad > 0): the yaw turns toward the block,
   // at most aim_rate_rad per step, and holds once the block is within kAimHold_m of the site

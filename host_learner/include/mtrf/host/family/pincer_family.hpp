@@ -22,9 +22,10 @@
 // wrist, pincer; rad/s); then in the pincer's frame (ahead along its axis, to its left): block
 // centre minus grasp point (2), sin/cos of the block's yaw minus the pincer's (2), handle minus
 // hand (2), the closed drawer's interior centre minus the block (2).
-// Action (kActDim = 4, each in [-1, 1], clipped to the task's box): pincer opening delta, ee
-// planar step ahead and to the left in the pincer's frame (its measured yaw), ee yaw delta. The
-// ee keeps its measured height; its orientation target is the measured one turned about world z.
+// Action (kActDim = 4, each in [-1, 1], clipped to the task's box): pincer opening (absolute,
+// -1 closed .. +1 open, at most action.max_opening_step_rad from the measured opening), ee planar
+// step ahead and to the left in the pincer's frame (its measured yaw), ee yaw delta. The ee keeps
+// its measured height; its orientation target is the measured one turned about world z.
 #include <memory>
 #include <string>
 
