@@ -127,6 +127,9 @@ TEST_F(PincerFamilyTest, PullOpenRewardsTheOpeningAndReachingTheHandle) {
 TEST_F(PincerFamilyTest, SelectionFollowsTheCycleAndRepeatsOnFailure) {
   EXPECT_EQ(family_->select(at({0.1, 0.2}, {0.085, 0.2}, 0.2, 0, "grasp")), task("fill_drawer"));
   EXPECT_EQ(family_->select(at({0.1, 0.2}, {0.3, 0.2}, 0.2, 0, "grasp")), task("grasp"));
+  // A failed grasp that pushed the block into the closed drawer: fill_drawer (close it on it).
+  EXPECT_EQ(family_->select(at(drawer_xy(-0.03, -0.05), {0, 0}, 0.8, 0, "grasp")),
+            task("fill_drawer"));
   EXPECT_EQ(family_->select(at({0.33, -0.06}, {0, 0}, 0.2, 0, "fill_drawer")), task("pull_open"));
   // Block in the half-open drawer (at its interior centre, 0.05 m along -u): push it in and close.
   EXPECT_EQ(family_->select(at(drawer_xy(0.0, 0.0, 0.05), {0, 0}, 0.4, 0.05, "fill_drawer")),

@@ -27,8 +27,8 @@
 //   pull_open    -w_reach |hand_xy - handle_xy| + w_open drawer_open + bonus [success];
 //                success: drawer_open > open_success_m.
 // Selection function (the cycle grasp -> fill_drawer -> pull_open -> grasp): success moves on;
-// failure repeats, except fill_drawer, which goes back to grasp when the block is neither held
-// nor in the drawer.
+// failure repeats, except that grasp goes on to fill_drawer when the block is in the drawer, and
+// fill_drawer goes back to grasp when the block is neither held nor in the drawer.
 #include "mtrf/host/family/pincer_family.hpp"
 
 #include <algorithm>
@@ -247,7 +247,9 @@ class PincerFamily final : public TaskFamily {
   int select(const TaskState& s) const override {
     const int prev = s.prev_task.empty() ? -1 : task_index(s.prev_task);
     switch (prev) {
-      case kGrasp: return success(kGrasp, s) ? kFillDrawer : kGrasp;
+      // A block pushed into the drawer is fill_drawer's to finish (close the drawer on it): the
+      // grasp cannot take it from the closed drawer, and run R4 tried for 20k steps.
+      case kGrasp: return success(kGrasp, s) || block_in_drawer(s) ? kFillDrawer : kGrasp;
       case kFillDrawer:
         if (success(kFillDrawer, s)) return kPullOpen;
         return success(kGrasp, s) || block_in_drawer(s) ? kFillDrawer : kGrasp;
