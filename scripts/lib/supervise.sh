@@ -28,6 +28,11 @@ supervise_crashed() {
   return 0
 }
 
+# supervise_backoff: doubles the caller's `delay` (seconds), at most 30.
+supervise_backoff() {
+  delay=$((delay * 2 > 30 ? 30 : delay * 2))
+}
+
 # supervise NAME LOG CMD...: runs CMD in the background (stderr appended to LOG) and restarts it
 # whenever it exits, until the supervisor gets SIGTERM. Appends the supervisor's PID to `pids`.
 supervise() {
@@ -51,7 +56,7 @@ supervise() {
       fi
       mtrf_log "$name exited ($rc); restarting it in ${delay} s"
       sleep "$delay"
-      delay=$((delay * 2 > 30 ? 30 : delay * 2))
+      supervise_backoff
     done
   ) &
   pids+=($!)
