@@ -22,7 +22,8 @@ class RunFolderTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   static RunConfig config() {
-    return {"pincer", "mtrf", 3, {"pincer0"}, 100, {"grasp", "fill_drawer", "pull_open"}};
+    return {"pincer",  "mtrf", 3, {"pincer0"}, 100, {"grasp", "fill_drawer", "pull_open"},
+            R"({"tasks": {"grasp": {"reach_weight": 10}}})"};
   }
   fs::path dir_;
 };
@@ -43,6 +44,28 @@ TEST_F(RunFolderTest, AcceptsTheSameConfigAndRefusesAChangedOneNamingTheKey) {
   other = config();
   other.robots = {"pincer0", "pincer1"};
   EXPECT_THROW(RunFolder(dir_).init_or_check(other), RunFolderError);
+}
+
+// A family YAML edited between a run's start and its resume would change the run's rewards
+// without a trace: the resume is refused, naming family.json.
+TEST_F(RunFolderTest, RefusesToResumeWithOtherFamilyConstants) {
+  RunFolder(dir_).init_or_check(config());
+  EXPECT_TRUE(fs::exists(dir_ / "family.json"));
+  EXPECT_NO_THROW(RunFolder(dir_).init_or_check(config()));
+  RunConfig edited = config();
+  edited.family_constants_json = R"({"tasks": {"grasp": {"reach_weight": 20}}})";
+  try {
+    RunFolder(dir_).init_or_check(edited);
+    FAIL() << "changed constants were accepted";
+  } catch (const RunFolderError& e) {
+    EXPECT_NE(std::string(e.what()).find("family.json: the family's constants differ"),
+              std::string::npos)
+        << e.what();
+  }
+  // A run folder from before family.json: the resume writes it.
+  fs::remove(dir_ / "family.json");
+  EXPECT_NO_THROW(RunFolder(dir_).init_or_check(edited));
+  EXPECT_TRUE(fs::exists(dir_ / "family.json"));
 }
 
 TEST_F(RunFolderTest, HasNoCheckpointUntilOneIsCommitted) {

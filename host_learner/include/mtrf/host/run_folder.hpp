@@ -2,6 +2,8 @@
 // A training run's folder (issue 7):
 //   config.json                  what the run is (family, method, seed, robots, phase length);
 //                                a resumed run must match it
+//   family.json                  every constant the family uses (TaskFamily::constants_json());
+//                                a resumed run must match it too
 //   <slot>.replay                one durable replay buffer per policy (mmap, survives SIGKILL)
 //   checkpoints/step-<N>/        <slot>.agent (+ <slot>.rnd) and state.yaml, all of step N
 //   checkpoints/LATEST           the name of the newest complete checkpoint folder
@@ -30,6 +32,7 @@ struct RunConfig {
   std::vector<std::string> robots;
   int phase_steps = 100;
   std::vector<std::string> slots;
+  std::string family_constants_json;  // TaskFamily::constants_json()
 };
 
 // Counters that survive restarts (saved in every checkpoint).
@@ -52,8 +55,9 @@ class RunFolder {
   std::filesystem::path replay_path(const std::string& slot) const;
   std::filesystem::path metrics_path() const { return dir_ / "metrics.jsonl"; }
 
-  // Writes config.json for a new run, or checks that an existing one matches `c` (a resumed run
-  // cannot change family, method, robots, phase length or slots: RunFolderError naming the key).
+  // Writes config.json and family.json for a new run, or checks that existing ones match `c` (a
+  // resumed run cannot change family, method, robots, phase length, slots or the family's
+  // constants: RunFolderError naming the key or the file).
   void init_or_check(const RunConfig& c);
 
   // The newest complete checkpoint folder, if any.
@@ -65,6 +69,7 @@ class RunFolder {
   static RunState load_state(const std::filesystem::path& checkpoint);
 
  private:
+  void check_config(const RunConfig& c);
   std::filesystem::path dir_;
 };
 

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -60,6 +61,27 @@ RunFolder::RunFolder(fs::path dir) : dir_(std::move(dir)) {
 fs::path RunFolder::replay_path(const std::string& slot) const { return dir_ / (slot + ".replay"); }
 
 void RunFolder::init_or_check(const RunConfig& c) {
+  check_config(c);
+  // The family's constants: a YAML edited between a run's start and its resume would change
+  // its rewards or actions without a trace. Run folders from before family.json get one.
+  const fs::path family = dir_ / "family.json";
+  const std::string constants = c.family_constants_json + "\n";
+  if (!fs::exists(family)) {
+    durable_write(family, constants);
+    return;
+  }
+  std::ifstream in(family);
+  std::ostringstream have;
+  have << in.rdbuf();
+  if (have.str() != constants) {
+    throw RunFolderError(family.string() + ": the family's constants differ from those this run " +
+                         "started with (host_learner/config/families/" + c.family +
+                         ".yaml edited?): resuming with other constants is refused (use a new "
+                         "--run-dir, or restore the YAML)");
+  }
+}
+
+void RunFolder::check_config(const RunConfig& c) {
   const fs::path path = dir_ / "config.json";
   if (!fs::exists(path)) {
     std::ostringstream o;

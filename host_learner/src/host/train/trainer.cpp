@@ -91,7 +91,7 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
   std::vector<std::string> names;
   for (const auto& s : schedule_->slots()) names.push_back(s.name);
   folder_.init_or_check({o_.family, o_.method, o_.seed, o_.robots, robot_.rates.task_phase_steps,
-                         names});
+                         names, family_->constants_json()});
 
   sac::SacConfig sac =
       o_.sac_config.empty()
