@@ -22,8 +22,9 @@ class RunFolderTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   static RunConfig config() {
-    return {"pincer",  "mtrf", 3, {"pincer0"}, 100, {"grasp", "fill_drawer", "pull_open"},
-            R"({"tasks": {"grasp": {"reach_weight": 10}}})"};
+    RunConfig c{"pincer", "mtrf", 3, {"pincer0"}, 100, {"grasp", "fill_drawer", "pull_open"}};
+    c.family_constants_json = R"({"tasks": {"grasp": {"reach_weight": 10}}})";
+    return c;
   }
   fs::path dir_;
 };

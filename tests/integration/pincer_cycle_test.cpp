@@ -100,8 +100,8 @@ class PincerStack {
                 << " yaw " << state_.wrist_rot_x_rad << " open " << state_.hand_q_rad[0]
                 << " | block " << state_.obj_pos_m[0] << ' ' << state_.obj_pos_m[1] << ' '
                 << state_.obj_pos_m[2] << " | drawer " << state_.drawer_open_m << " | q "
-                << obs_.q[0] << ' ' << obs_.q[1] << ' ' << obs_.q[2] << " | qd " << obs_.qd[0] << ' '
-                << obs_.qd[1] << ' ' << obs_.qd[2] << ' ' << obs_.qd[3] << '\n';
+                << obs_.q[0] << ' ' << obs_.q[1] << ' ' << obs_.q[2] << " | qd " << obs_.qd[0]
+                << ' ' << obs_.qd[1] << ' ' << obs_.qd[2] << ' ' << obs_.qd[3] << '\n';
     }
   }
   // The normalized action that moves the site toward (x, y) at yaw `yaw` and the opening toward

@@ -17,9 +17,8 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
-#include "mtrf/sim_bridge/simulation.hpp"
-
 #include "mtrf/robot_description/loader.hpp"
+#include "mtrf/sim_bridge/simulation.hpp"
 #include "mujoco_test_support.hpp"
 
 namespace {
