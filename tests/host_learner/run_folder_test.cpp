@@ -22,7 +22,13 @@ class RunFolderTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   static RunConfig config() {
-    RunConfig c{"pincer", "mtrf", 3, {"pincer0"}, 100, {"grasp", "fill_drawer", "pull_open"}};
+    RunConfig c;
+    c.family = "pincer";
+    c.method = "mtrf";
+    c.seed = 3;
+    c.robots = {"pincer0"};
+    c.phase_steps = 100;
+    c.slots = {"grasp", "fill_drawer", "pull_open"};
     c.family_constants_json = R"({"tasks": {"grasp": {"reach_weight": 10}}})";
     return c;
   }
