@@ -222,9 +222,9 @@ TEST_F(PincerFamilyTest, ActionSetsTheOpeningAndMovesInThePincersFrameAtTheMeasu
   EXPECT_NEAR(r.ee_pos_target[0], 0.3 + 0.005 * (c + sn), 1e-12);
   EXPECT_NEAR(r.ee_pos_target[1], 0.1 + 0.005 * (sn - c), 1e-12);
   EXPECT_NEAR(r.ee_pos_target[2], 0.045, 1e-12);
-  // Yaw 0.5 + 0.15 (a[3] clipped to 1) about world z.
-  EXPECT_NEAR(r.ee_quat_target[0], std::cos(0.325), 1e-12);
-  EXPECT_NEAR(r.ee_quat_target[3], std::sin(0.325), 1e-12);
+  // Yaw 0.5 + 0.05 (a[3] clipped to 1) about world z.
+  EXPECT_NEAR(r.ee_quat_target[0], std::cos(0.275), 1e-12);
+  EXPECT_NEAR(r.ee_quat_target[3], std::sin(0.275), 1e-12);
   EXPECT_NEAR(r.ee_quat_target[1], 0.0, 1e-12);
   EXPECT_EQ(r.enable_mask, 0b11);
 }
@@ -238,13 +238,13 @@ TEST_F(PincerFamilyTest, YawStopsAtTheEdgeOfTheWristRangeAndTurnsBackFromBeyondI
     const action_t r = family_->action(task("grasp"), obs, std::vector<float>{0, 0, 0, a3}, 0);
     return 2.0 * std::atan2(r.ee_quat_target[3], r.ee_quat_target[0]) - 0.5;
   };
-  EXPECT_NEAR(yaw_delta(1.5, 1.0F), 0.15, 1e-9);     // inside: the full 0.15 rad
+  EXPECT_NEAR(yaw_delta(1.5, 1.0F), 0.05, 1e-9);     // inside: the full 0.05 rad
   EXPECT_NEAR(yaw_delta(1.78, 1.0F), 0.02, 1e-9);    // cut to the edge
-  EXPECT_NEAR(yaw_delta(1.78, -1.0F), -0.15, 1e-9);  // back in: the full step
-  EXPECT_NEAR(yaw_delta(1.97, 1.0F), -0.15, 1e-9);   // beyond it: back in by the most
-  EXPECT_NEAR(yaw_delta(1.9, 0.0F), -0.1, 1e-9);     // ... or to the edge
-  EXPECT_NEAR(yaw_delta(-1.97, -1.0F), 0.15, 1e-9);  // the other edge
-  EXPECT_NEAR(yaw_delta(-1.85, 0.1F), 0.05, 1e-9);
+  EXPECT_NEAR(yaw_delta(1.78, -1.0F), -0.05, 1e-9);  // back in: the full step
+  EXPECT_NEAR(yaw_delta(1.9, 1.0F), -0.05, 1e-9);    // beyond it: back in by the most
+  EXPECT_NEAR(yaw_delta(1.82, 0.0F), -0.02, 1e-9);   // ... or to the edge
+  EXPECT_NEAR(yaw_delta(-1.97, -1.0F), 0.05, 1e-9);  // the other edge
+  EXPECT_NEAR(yaw_delta(-1.84, 0.2F), 0.04, 1e-9);
 }
 
 // pincer.yaml with the grasp's scripted aim on (tasks.grasp.aim_rate_rad 0.2; shipped off).
@@ -275,7 +275,7 @@ TEST(PincerAim, GraspYawTurnsTowardTheBlockAndHoldsOnceItIsBetweenTheFingers) {
   near.object_pos[1] = 0.11;
   EXPECT_NEAR(family->action(grasp, near, a, 0).ee_quat_target[3], std::sin(0.25), 1e-12);
   // The other tasks take the policy's yaw.
-  EXPECT_NEAR(family->action(fill, obs, a, 0).ee_quat_target[3], std::sin(0.325), 1e-12);
+  EXPECT_NEAR(family->action(fill, obs, a, 0).ee_quat_target[3], std::sin(0.275), 1e-12);
   std::filesystem::remove_all(dir);
 }
 

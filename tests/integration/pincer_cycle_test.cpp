@@ -48,7 +48,7 @@ constexpr int kPhaseSteps = 100;  // config/robots/pincer.yaml rates.task_phase_
 
 // Action scales of host_learner/config/families/pincer.yaml (action.*): the script turns a wanted
 // opening (absolute, 0..0.8 rad) or change into the family's normalized action with them.
-constexpr double kOpeningMax_rad = 0.8, kEeScale_m = 0.01, kYawScale_rad = 0.15;
+constexpr double kOpeningMax_rad = 0.8, kEeScale_m = 0.01, kYawScale_rad = 0.05;
 
 double wrap(double a) {
   return std::remainder(a, 2.0 * M_PI);

@@ -26,9 +26,9 @@ action:
   opening_range_rad: [0.0, 0.8]
   max_opening_step_rad: 0.2
   max_ee_delta_m: 0.01        # as the hand-arm families: about 1 cm per policy step
-  # 0.05 until the fifth round: turning the pincer round to the side a block by the base collar
-  # is reachable from (about 2 rad of wrist, docs/training.md "Pincer") then took 40+ steps.
-  max_yaw_delta_rad: 0.15
+  # 0.15 was tried (fifth round, run R9): the same seed as R7 wound the shoulder round onto its
+  # stop with the elbow straight and the wrist on its stop, 0 grasps against R7's 11.
+  max_yaw_delta_rad: 0.05
   # The yaw action turns the pincer only while the wrist stays inside this range (its soft range
   # is +-1.95 rad, config/robots/pincer.yaml): at the wrist's stop the controller's IK turns the
   # pincer with shoulder and elbow instead, and a policy pushing yaw there drove the elbow onto
