@@ -13,6 +13,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "mtrf/hw/protocol.hpp"
 #include "mtrf/msg/channels.hpp"
 #include "mtrf/msg/receive.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
@@ -24,6 +25,17 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+// A motor reply's torque is rounded to the wire's resolution (kRepTauBits over the joint's
+// scale class, hw/protocol.hpp): a torque clamped at its limit reads up to half a step above it
+// (the pincer's 1 N·m as 1.00049), plus 1 nN·m for the arithmetic.
+inline double reply_torque_rounding_Nm(const robot::Limits& l) {
+  namespace p = hw::protocol;
+  const double top = static_cast<double>((1 << (p::kRepTauBits - 1)) - 1);
+  const double max_Nm =
+      p::wire_scale(p::scale_class_for(l.torque_Nm, l.velocity_rad_s)).torque_max_Nm;
+  return 0.5 * max_Nm / top + 1e-9;
+}
 
 class Host {
  public:
@@ -83,7 +95,8 @@ class Host {
   std::optional<controller_status_t> status;
   std::vector<std::string> events;  // safety_event_t.detail with the mode change, in arrival order
   // Worst limit excess seen in any joint_state_t: measured torque over the joint's torque limit
-  // (N·m) and measured position beyond its hard range (rad), with the joint that did it.
+  // beyond the reply's rounding (N·m) and measured position beyond its hard range (rad), with
+  // the joint that did it.
   double worst_torque_excess_Nm = 0, worst_position_excess_rad = 0;
   std::string worst_joint;
   // Fastest measured |qd| as a fraction of the joint's velocity limit, and that joint.
@@ -134,7 +147,7 @@ class Host {
     peak_velocity_fraction.resize(d_.joints.size(), 0.0);
     for (std::size_t j = 0; j < d_.joints.size(); ++j) {
       const auto& l = d_.joints[j].limits;
-      const double tau = std::abs(s.tau[j]) - l.torque_Nm;
+      const double tau = std::abs(s.tau[j]) - l.torque_Nm - reply_torque_rounding_Nm(l);
       const double pos = std::max(s.q[j] - l.position_max_rad, l.position_min_rad - s.q[j]);
       nearest_limit_rad[j] = std::min(nearest_limit_rad[j], -pos);
       if (tau > worst_torque_excess_Nm) {
