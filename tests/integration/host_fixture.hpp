@@ -41,6 +41,8 @@ class Host {
  public:
   explicit Host(const robot::Description& d)
       : d_(d), layout_(robot::to_message_layout(d)), lcm_(kUrl) {
+    for (const auto& joint : d.joints)
+      torque_rounding_Nm_.push_back(reply_torque_rounding_Nm(joint.limits));
     lcm_.subscribe(msg::channel(d.id, msg::kChannelControllerStatus), &Host::on_status, this);
     lcm_.subscribe(msg::channel(d.id, msg::kChannelState), &Host::on_state, this)
         ->setQueueCapacity(1000);
@@ -147,7 +149,7 @@ class Host {
     peak_velocity_fraction.resize(d_.joints.size(), 0.0);
     for (std::size_t j = 0; j < d_.joints.size(); ++j) {
       const auto& l = d_.joints[j].limits;
-      const double tau = std::abs(s.tau[j]) - l.torque_Nm - reply_torque_rounding_Nm(l);
+      const double tau = std::abs(s.tau[j]) - l.torque_Nm - torque_rounding_Nm_[j];
       const double pos = std::max(s.q[j] - l.position_max_rad, l.position_min_rad - s.q[j]);
       nearest_limit_rad[j] = std::min(nearest_limit_rad[j], -pos);
       if (tau > worst_torque_excess_Nm) {
@@ -175,6 +177,7 @@ class Host {
     }
   }
   const robot::Description& d_;
+  std::vector<double> torque_rounding_Nm_;  // reply_torque_rounding_Nm per joint
   msg::Layout layout_;
   lcm::LCM lcm_;
   int64_t command_seq_ = 0;

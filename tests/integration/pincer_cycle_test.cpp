@@ -324,7 +324,6 @@ TEST(PincerSafety, SaturatedRandomActionsNeverFault) {
     }
   } catch (const host::RobotError& e) {
     ADD_FAILURE() << "at step " << stack.steps() << ": " << e.what();
-    stack.monitor().spin(500ms);
   }
   for (const auto& e : stack.monitor().events) std::cout << "event: " << e << '\n';
   EXPECT_EQ(stack.steps(), kSteps);

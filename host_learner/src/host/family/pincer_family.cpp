@@ -287,12 +287,11 @@ class PincerFamily final : public TaskFamily {
     out.n_hand = 1;
     out.hand_q_target = {pincer ? opening_target(obs.q.back(), u[0]) : obs.q.back()};
     // The planar step is given ahead and to the left of the pincer (its measured yaw).
-    const double yaw_rad = quat_to_euler_xyz(obs.ee_quat)[2];
-    const double c = std::cos(yaw_rad), sn = std::sin(yaw_rad);
-    const double ahead_m = arm ? max_ee_delta_m_ * u[1] : 0.0;
-    const double left_m = arm ? max_ee_delta_m_ * u[2] : 0.0;
-    out.ee_pos_target[0] = obs.ee_pos[0] + c * ahead_m - sn * left_m;
-    out.ee_pos_target[1] = obs.ee_pos[1] + sn * ahead_m + c * left_m;
+    const double step_m = arm ? max_ee_delta_m_ : 0.0;
+    const auto step =
+        from_pincer(quat_to_euler_xyz(obs.ee_quat)[2], {step_m * u[1], step_m * u[2]});
+    out.ee_pos_target[0] = obs.ee_pos[0] + step[0];
+    out.ee_pos_target[1] = obs.ee_pos[1] + step[1];
     out.ee_pos_target[2] = obs.ee_pos[2];  // planar robot: the height is not commanded
     const double yaw_delta_rad = !arm ? 0.0
                                  : task == kGrasp && grasp_aim_rate_rad_ > 0
@@ -368,10 +367,13 @@ class PincerFamily final : public TaskFamily {
     return {s.hand_pos_m[0] + grasp_offset_m_ * std::cos(s.wrist_rot_x_rad),
             s.hand_pos_m[1] + grasp_offset_m_ * std::sin(s.wrist_rot_x_rad)};
   }
-  // A world xy vector in the pincer's frame: (ahead along its axis, to its left).
+  // A world xy vector in the pincer's frame: (ahead along its axis, to its left); and back.
   static std::array<double, 2> to_pincer(double yaw_rad, std::array<double, 2> v) {
+    return from_pincer(-yaw_rad, v);
+  }
+  static std::array<double, 2> from_pincer(double yaw_rad, std::array<double, 2> v) {
     const double c = std::cos(yaw_rad), sn = std::sin(yaw_rad);
-    return {c * v[0] + sn * v[1], -sn * v[0] + c * v[1]};
+    return {c * v[0] - sn * v[1], sn * v[0] + c * v[1]};
   }
   // Grasp point to the block centre, xy.
   double hand_to_block(const TaskState& s) const {
