@@ -1,9 +1,12 @@
 # Robot description: the planar pincer robot of the MTRF paper's appendix B (pincer + drawer
 # domain): a 3-link planar arm (shoulder, elbow, wrist, all revolute about z) carrying a
 # 2-finger pincer whose fingers are coupled to one revolute joint (opening angle of each finger).
-# Joint kinds: shoulder, elbow, wrist are kind arm (the IK on pincer_site moves them); the pincer
-# is kind hand (n_hand = 1), because the IK site does not depend on it: only action_t's
-# hand_q_target[0] can command the opening. It stays the last joint, in its own action group.
+# Joint kinds: every joint is kind hand, commanded directly by action_t.hand_q_target in file
+# order (shoulder, elbow, wrist, opening; n_hand = 4), and the controller runs no IK. The pincer
+# family's arm action is a step of each arm joint (host_learner/config/families/pincer.yaml):
+# with the arm kind arm and a site step at a held yaw, the IK drove joints onto their stops
+# and locked them there, and runs spent tens of thousands of steps in such poses (docs/training.md
+# "Pincer", sixth round). The opening stays the last joint, in its own action group.
 # Schema: docs/robot_description.md. Ranges, limits and gains are plausible choices for a
 # tabletop planar robot with small servos (the paper gives none). The acceleration and jerk limits
 # are high enough for a policy step's 1 cm site move to happen mostly within its 100 ms (a
@@ -53,7 +56,7 @@ ee_site: pincer_site
 
 joints:
   - name: shoulder
-    kind: arm
+    kind: hand
     action_group: arm
     bus: pincer
     node_id: 1
@@ -78,16 +81,16 @@ joints:
       kp_Nm_per_rad: 30.0
       kd_Nm_s_per_rad: 1.0
   - name: elbow
-    kind: arm
+    kind: hand
     action_group: arm
     bus: pincer
     node_id: 2
     home_rad: 1.0
     limits:
-      # Elbow bent one way only (soft range 0.2..2.55 rad): the arm keeps one IK branch and never
-      # reaches the straight-arm singularity, where the policy's site deltas moved nothing (seen
-      # in training: elbow at 0, the site stuck 5 cm short of a block at the rim). Costs 2 mm of
-      # reach: the wrist axis 0.328 m from the shoulder at most instead of 0.330 m.
+      # Elbow bent one way only (soft range 0.2..2.55 rad). Chosen while the arm was moved by IK:
+      # one IK branch, and never the straight-arm singularity, where the policy's site deltas
+      # moved nothing (seen in training: elbow at 0, the site stuck 5 cm short of a block at the
+      # rim). Costs 2 mm of reach: the wrist axis 0.328 m from the shoulder at most, not 0.330 m.
       position_min_rad: 0.1
       position_max_rad: 2.6
       soft_margin_rad: 0.1
@@ -101,7 +104,7 @@ joints:
       kp_Nm_per_rad: 20.0
       kd_Nm_s_per_rad: 0.6
   - name: wrist
-    kind: arm
+    kind: hand
     action_group: arm
     bus: pincer
     node_id: 3
@@ -120,7 +123,7 @@ joints:
       kp_Nm_per_rad: 8.0
       kd_Nm_s_per_rad: 0.2
   - name: pincer
-    kind: hand  # action_t.hand_q_target[0]: opening angle
+    kind: hand  # action_t.hand_q_target[3]: opening angle
     action_group: pincer
     bus: pincer
     node_id: 4

@@ -1,7 +1,7 @@
 <!--
   pincer: the planar pincer robot of the MTRF paper's appendix (pincer + drawer domain), our own
   MuJoCo 2.2.2 model. A 3-link planar arm (shoulder, elbow, wrist: hinges about world z) carrying
-  a 2-finger pincer. Used by rt_controller (kinematics, IK on pincer_site) and included by
+  a 2-finger pincer. Used by rt_controller (forward kinematics of pincer_site) and included by
   models/scenes/pincer_drawer.xml. Must match config/robots/pincer.yaml (checked by
   tests/sim_bridge/models_test.cpp): joint names and ranges, one motor per YAML joint named after
   it, ctrlrange = +-torque_Nm, gear 1, in YAML order; end-effector site pincer_site.

@@ -202,81 +202,38 @@ TEST_F(PincerFamilyTest, StateReadsTheDrawerFromSceneBodiesAndTheOpeningFromTheL
   EXPECT_THROW(family_->state(wrong, bodies), FamilyError);
 }
 
-TEST_F(PincerFamilyTest, ActionSetsTheOpeningAndMovesInThePincersFrameAtTheMeasuredHeight) {
+// Every joint is commanded directly, in the robot's order (shoulder, elbow, wrist, opening):
+// the arm joints by at most action.max_joint_step_rad (0.04, 0.06, 0.1) from their measured
+// angles (0, 1, -0.5), the opening absolutely.
+TEST_F(PincerFamilyTest, ActionStepsTheArmJointsAndSetsTheOpening) {
   const observation_t obs = pincer_observation();
   const std::vector<float> a = {1.0F, 0.5F, -0.5F, 2.0F};
   const action_t r = family_->action(task("grasp"), obs, a, 0);
-  ASSERT_EQ(r.n_hand, 1);
-  ASSERT_EQ(r.hand_q_target.size(), 1u);
+  ASSERT_EQ(r.n_hand, 4);
+  ASSERT_EQ(r.hand_q_target.size(), 4u);
+  EXPECT_NEAR(r.hand_q_target[0], 0.0 + 0.5 * 0.04, 1e-12);
+  EXPECT_NEAR(r.hand_q_target[1], 1.0 - 0.5 * 0.06, 1e-12);
+  EXPECT_NEAR(r.hand_q_target[2], -0.5 + 0.1, 1e-12);  // a[3] clipped to 1
   // The opening is absolute (-1 closed .. +1 open over [0, 0.8] rad) but at most 0.2 rad from
   // the measured 0.3 rad: +1 (0.8) reaches 0.5, 0 (0.4) is taken as it is, -1 (0) reaches 0.1.
-  EXPECT_NEAR(r.hand_q_target[0], 0.5, 1e-12);
+  EXPECT_NEAR(r.hand_q_target[3], 0.5, 1e-12);
   const auto opening = [&](float a0) {
-    return family_->action(task("grasp"), obs, std::vector<float>{a0, 0, 0, 0}, 0).hand_q_target[0];
+    return family_->action(task("grasp"), obs, std::vector<float>{a0, 0, 0, 0}, 0).hand_q_target[3];
   };
   EXPECT_NEAR(opening(0.0F), 0.4, 1e-12);
   EXPECT_NEAR(opening(-0.5F), 0.2, 1e-12);
   EXPECT_NEAR(opening(-1.0F), 0.1, 1e-12);
-  // 5 mm ahead and 5 mm to the right of the pincer, which points at yaw 0.5.
-  const double c = std::cos(0.5), sn = std::sin(0.5);
-  EXPECT_NEAR(r.ee_pos_target[0], 0.3 + 0.005 * (c + sn), 1e-12);
-  EXPECT_NEAR(r.ee_pos_target[1], 0.1 + 0.005 * (sn - c), 1e-12);
-  EXPECT_NEAR(r.ee_pos_target[2], 0.045, 1e-12);
-  // Yaw 0.5 + 0.05 (a[3] clipped to 1) about world z.
-  EXPECT_NEAR(r.ee_quat_target[0], std::cos(0.275), 1e-12);
-  EXPECT_NEAR(r.ee_quat_target[3], std::sin(0.275), 1e-12);
-  EXPECT_NEAR(r.ee_quat_target[1], 0.0, 1e-12);
+  // The end-effector target is the measured pose (no joint follows it).
+  EXPECT_EQ(r.ee_pos_target[0], 0.3);
+  EXPECT_EQ(r.ee_pos_target[2], 0.045);
+  EXPECT_EQ(r.ee_quat_target[0], std::cos(0.25));
+  EXPECT_EQ(r.ee_quat_target[3], std::sin(0.25));
   EXPECT_EQ(r.enable_mask, 0b11);
-}
-
-// action.yaw_wrist_range_rad [-1.8, 1.8]: the yaw turns the wrist up to the range's edge, no
-// further out, and always back in; beyond the edge it turns back in whatever the action.
-TEST_F(PincerFamilyTest, YawStopsAtTheEdgeOfTheWristRangeAndTurnsBackFromBeyondIt) {
-  observation_t obs = pincer_observation();  // yaw 0.5
-  const auto yaw_delta = [&](double wrist_rad, float a3) {
-    obs.q[2] = wrist_rad;
-    const action_t r = family_->action(task("grasp"), obs, std::vector<float>{0, 0, 0, a3}, 0);
-    return 2.0 * std::atan2(r.ee_quat_target[3], r.ee_quat_target[0]) - 0.5;
-  };
-  EXPECT_NEAR(yaw_delta(1.5, 1.0F), 0.05, 1e-9);     // inside: the full 0.05 rad
-  EXPECT_NEAR(yaw_delta(1.78, 1.0F), 0.02, 1e-9);    // cut to the edge
-  EXPECT_NEAR(yaw_delta(1.78, -1.0F), -0.05, 1e-9);  // back in: the full step
-  EXPECT_NEAR(yaw_delta(1.9, 1.0F), -0.05, 1e-9);    // beyond it: back in by the most
-  EXPECT_NEAR(yaw_delta(1.82, 0.0F), -0.02, 1e-9);   // ... or to the edge
-  EXPECT_NEAR(yaw_delta(-1.97, -1.0F), 0.05, 1e-9);  // the other edge
-  EXPECT_NEAR(yaw_delta(-1.84, 0.2F), 0.04, 1e-9);
-}
-
-// pincer.yaml with the grasp's scripted aim on (tasks.grasp.aim_rate_rad 0.2; shipped off).
-TEST(PincerAim, GraspYawTurnsTowardTheBlockAndHoldsOnceItIsBetweenTheFingers) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("mtrf_pincer_aim_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::ifstream in(kConfigDir + "/pincer.yaml");
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  yaml.replace(yaml.find("aim_rate_rad: 0.0"), 17, "aim_rate_rad: 0.2");
-  std::ofstream(dir / "pincer.yaml") << yaml;
-  const auto family = make_family("pincer", dir.string());
-  const int grasp = family->task_index("grasp"), fill = family->task_index("fill_drawer");
-  const observation_t obs = pincer_observation();
-  const std::vector<float> a = {1.0F, 0.5F, -0.5F, 2.0F};
-  // The block lies at 3 pi / 4 from the site (0.3, 0.1), the pincer points at 0.5: the yaw turns
-  // by the most, +0.2, whatever a[3] says.
-  const action_t aimed = family->action(grasp, obs, a, 0);
-  EXPECT_NEAR(aimed.ee_quat_target[0], std::cos(0.35), 1e-12);
-  EXPECT_NEAR(aimed.ee_quat_target[3], std::sin(0.35), 1e-12);
-  // The site still follows the policy: 5 mm ahead, 5 mm right of the measured yaw 0.5.
-  EXPECT_NEAR(aimed.ee_pos_target[0], 0.3 + 0.005 * (std::cos(0.5) + std::sin(0.5)), 1e-12);
-  // Within 3 cm of the site the block is between the fingers: the yaw holds.
-  observation_t near = obs;
-  near.object_pos[0] = 0.32;
-  near.object_pos[1] = 0.11;
-  EXPECT_NEAR(family->action(grasp, near, a, 0).ee_quat_target[3], std::sin(0.25), 1e-12);
-  // The other tasks take the policy's yaw.
-  EXPECT_NEAR(family->action(fill, obs, a, 0).ee_quat_target[3], std::sin(0.275), 1e-12);
-  std::filesystem::remove_all(dir);
+  // A non-finite action component holds its joint.
+  const action_t held =
+      family_->action(task("grasp"), obs, std::vector<float>{0, NAN, INFINITY, 0}, 0);
+  EXPECT_EQ(held.hand_q_target[0], 0.0);
+  EXPECT_EQ(held.hand_q_target[1], 1.0);
 }
 
 TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
@@ -326,7 +283,7 @@ TEST(PincerYaml, ErrorsNameFileKeyAndValue) {
   std::string yaml = text.str();
   yaml.replace(yaml.find("open_success_m: 0.12"), 20, "open_success_m: 2.5");
   yaml.replace(yaml.find("enable: [arm, pincer]"), 21, "enable: [arm, gripper]");
-  yaml.replace(yaml.find("yaw_wrist_range_rad: [-1.8, 1.8]"), 32, "yaw_wrist_range_rad: [1, -1]");
+  yaml.replace(yaml.find("opening_range_rad: [0.0, 0.8]"), 29, "opening_range_rad: [0.8, 0]");
   std::ofstream(dir / "pincer.yaml") << yaml;
   const std::string file = (dir / "pincer.yaml").string();
   try {
@@ -337,7 +294,7 @@ TEST(PincerYaml, ErrorsNameFileKeyAndValue) {
                                            "[0, 1]"));
     EXPECT_THAT(e.what(), HasSubstr(file + ": tasks.grasp.enable = 'gripper': not an action group "
                                            "of the robot (arm, pincer)"));
-    EXPECT_THAT(e.what(), HasSubstr(file + ": action.yaw_wrist_range_rad = [1, -1]: must be "
+    EXPECT_THAT(e.what(), HasSubstr(file + ": action.opening_range_rad = [0.8, 0]: must be "
                                            "[min, max] with min < max"));
   }
   std::filesystem::remove_all(dir);

@@ -39,7 +39,7 @@ target_link_libraries(eval_tests PRIVATE mtrf::host mtrf::sac mtrf::robot_descri
 # never fault the pincer.
 mtrf_add_process_test(pincer_cycle_tests pincer_cycle_test.cpp
   PincerCycle.ScriptedCycleAndSaturatedActionsStaySafe integration 300)
-target_link_libraries(pincer_cycle_tests PRIVATE mtrf::host mtrf::robot_description)
+target_link_libraries(pincer_cycle_tests PRIVATE mtrf::host mtrf::robot_description mtrf::rt_controller)
 
 # Processes killed with real signals during training (issue 8).
 mtrf_add_process_test(kill_tests kill_test.cpp

@@ -4,8 +4,9 @@
 // UDP multicast inside scripts/netns-run — through the family's own definitions
 // (host_learner/src/host/family/pincer_family.cpp): TaskFamily::state() reads every observation,
 // TaskFamily::success() judges it, and every command is TaskFamily::action() of a hand-computed
-// 4-D action in [-1, 1] (opening, planar step ahead and left, yaw delta), so the test passes
-// only if the predicates, the action mapping and the scene agree.
+// 4-D action in [-1, 1] (opening, shoulder, elbow and wrist steps), so the test passes only if
+// the predicates, the action mapping and the scene agree. The script plans its joint steps from
+// site goals with the controller's IK (rt::Kinematics) on the robot's model.
 //
 // Behaviours:
 // - from the scene's start state the script reaches, in order, grasp success, fill_drawer
@@ -36,6 +37,7 @@
 #include "mtrf/host/task_family.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
+#include "mtrf/rt_controller/kinematic_model.hpp"
 #include "process.hpp"
 
 namespace mtrf {
@@ -47,8 +49,18 @@ const std::string kRoot = MTRF_SOURCE_DIR;
 constexpr int kPhaseSteps = 100;  // config/robots/pincer.yaml rates.task_phase_steps
 
 // Action scales of host_learner/config/families/pincer.yaml (action.*): the script turns a wanted
-// opening (absolute, 0..0.8 rad) or change into the family's normalized action with them.
-constexpr double kOpeningMax_rad = 0.8, kEeScale_m = 0.01, kYawScale_rad = 0.05;
+// opening (absolute, 0..0.8 rad) or joint change into the family's normalized action with them.
+constexpr double kOpeningMax_rad = 0.8;
+constexpr std::array<double, 3> kJointStep_rad = {0.04, 0.06, 0.1};  // shoulder, elbow, wrist
+// The script's own pace: the site moves at most this far (and turns this much) per policy step.
+constexpr double kSiteStep_m = 0.01, kYawStep_rad = 0.05;
+
+// The pincer's description with shoulder, elbow and wrist made kind arm, for the script's IK
+// (the shipped robot commands every joint directly).
+robot::Description with_arm_for_ik(robot::Description d) {
+  for (int j = 0; j < 3; ++j) d.joints[static_cast<std::size_t>(j)].kind = robot::JointKind::arm;
+  return d;
+}
 
 double wrap(double a) {
   return std::remainder(a, 2.0 * M_PI);
@@ -62,6 +74,10 @@ class PincerStack {
   PincerStack()
       : robot_file_(kRoot + "/config/robots/pincer.yaml"),
         description_(robot::load_description(robot_file_)),
+        ik_description_(with_arm_for_ik(description_)),
+        ik_model_(ik_description_.resolve_path(ik_description_.models.kinematics_mjcf),
+                  ik_description_),
+        ik_(ik_model_, ik_description_),
         family_(host::make_pincer_family(kRoot + "/host_learner/config/families/pincer.yaml")),
         sim_({MTRF_SIM_BRIDGE, "--robot", robot_file_, "--scene",
               kRoot + "/models/scenes/pincer_drawer.xml", "--lockstep", "--seed", "5", "--lcm-url",
@@ -105,18 +121,28 @@ class PincerStack {
     }
   }
   // The normalized action that moves the site toward (x, y) at yaw `yaw` and the opening toward
-  // `opening`: the planar step is scaled as a whole to the family's per-step limit, so the site
-  // moves straight at the goal (clamping x and y apart would bend the path, into a wall); the
-  // opening and the yaw saturate on their own.
-  std::array<float, 4> toward(std::array<double, 2> xy, double yaw, double opening) const {
-    const double dx = (xy[0] - state_.hand_pos_m[0]) / kEeScale_m;
-    const double dy = (xy[1] - state_.hand_pos_m[1]) / kEeScale_m;
-    const double shrink = std::max(1.0, std::hypot(dx, dy));
-    // The family's planar step is ahead and to the left of the pincer.
-    const double c = std::cos(state_.wrist_rot_x_rad), sn = std::sin(state_.wrist_rot_x_rad);
-    const double ahead = (c * dx + sn * dy) / shrink, left = (-sn * dx + c * dy) / shrink;
-    return {unit(2.0 * opening / kOpeningMax_rad - 1.0), unit(ahead), unit(left),
-            unit(wrap(yaw - state_.wrist_rot_x_rad) / kYawScale_rad)};
+  // `opening`: the site's pose one step along the straight line to the goal (kSiteStep_m,
+  // kYawStep_rad; a curved path would run into a wall), solved for joint angles from the measured
+  // ones, and the joint change scaled as a whole into the family's per-joint steps.
+  std::array<float, 4> toward(std::array<double, 2> xy, double yaw, double opening) {
+    const double dx = xy[0] - state_.hand_pos_m[0], dy = xy[1] - state_.hand_pos_m[1];
+    const double shrink = std::max(1.0, std::hypot(dx, dy) / kSiteStep_m);
+    const double turn = std::clamp(wrap(yaw - state_.wrist_rot_x_rad), -kYawStep_rad, kYawStep_rad);
+    rt::Pose target;
+    target.pos_m = {obs_.ee_pos[0] + dx / shrink, obs_.ee_pos[1] + dy / shrink, obs_.ee_pos[2]};
+    const double about_z[4] = {std::cos(turn / 2), 0.0, 0.0, std::sin(turn / 2)};
+    mju_mulQuat(target.quat_wxyz.data(), about_z, obs_.ee_quat);
+    std::vector<double> q(obs_.q.begin(), obs_.q.end());
+    ik_.solve(target, q.data());
+    double scale = 1.0;
+    for (std::size_t j = 0; j < 3; ++j) {
+      scale = std::max(scale, std::abs(q[j] - obs_.q[j]) / kJointStep_rad[j]);
+    }
+    std::array<float, 4> a{unit(2.0 * opening / kOpeningMax_rad - 1.0)};
+    for (std::size_t j = 0; j < 3; ++j) {
+      a[j + 1] = unit((q[j] - obs_.q[j]) / (scale * kJointStep_rad[j]));
+    }
+    return a;
   }
   double distance_to(std::array<double, 2> xy) const {
     return std::hypot(xy[0] - state_.hand_pos_m[0], xy[1] - state_.hand_pos_m[1]);
@@ -130,7 +156,9 @@ class PincerStack {
 
  private:
   std::string robot_file_;
-  robot::Description description_;
+  robot::Description description_, ik_description_;
+  rt::MjcfModel ik_model_;
+  rt::Kinematics ik_;
   std::unique_ptr<host::TaskFamily> family_;
   testing::Process sim_, ctrl_;
   testing::Host monitor_;
@@ -358,10 +386,14 @@ TEST(PincerSafety, FingerPressedClosedAgainstTheDrawerStaysInsideItsStop) {
         stack.step(fill, stack.toward(wp.xy, wp.yaw, 0.0));
       }
     }
-    // Press the left finger against the left side wall (inner face at v = 0.075 m): full speed
+    // Press the left finger against the left side wall (inner face at v = 0.075 m): full pace
     // to the left of the pincer, which points along the drawer's axis (+u): along +v.
-    const auto left = std::array<float, 4>{-1.0F, 0.0F, 1.0F, 0.0F};
-    for (int k = 0; k < 40; ++k) stack.step(fill, left);
+    for (int k = 0; k < 40; ++k) {
+      const auto& s = stack.state();
+      const std::array<double, 2> left = {s.hand_pos_m[0] - 0.05 * std::sin(kDrawerYaw),
+                                          s.hand_pos_m[1] + 0.05 * std::cos(kDrawerYaw)};
+      stack.step(fill, stack.toward(left, kDrawerYaw, 0.0));
+    }
   } catch (const host::RobotError& e) {
     ADD_FAILURE() << "at step " << stack.steps() << ": " << e.what();
   }

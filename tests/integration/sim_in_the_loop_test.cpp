@@ -180,15 +180,18 @@ TEST(SimInTheLoop, LockstepHomesFollowsActionsHoldsAndFaultsWhenTheSimDies) {
   EXPECT_EQ(ctrl.wait_exit(10s), 0) << ctrl.log();
 }
 
-// The pincer's opening is its one hand joint (config/robots/pincer.yaml): an action with
-// hand_q_target[0] = 0.7 rad opens it from home (0.4 rad) to 0.7 rad within 2 s of sim time.
+// The pincer's joints are all commanded by hand_q_target (config/robots/pincer.yaml): an action
+// holding the arm at home and the opening (the last target) at 0.7 rad opens the pincer from home
+// (0.4 rad) to 0.7 rad within 2 s of sim time.
 TEST(SimInTheLoop, PincerOpensToTheHandTargetOfItsActions) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr)
     GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
   const std::string root = MTRF_SOURCE_DIR;
   const std::string robot = root + "/config/robots/pincer.yaml";
   const robot::Description d = robot::load_description(robot);
-  ASSERT_EQ(d.hand_joints(), (std::vector<int>{3}));
+  ASSERT_EQ(d.hand_joints(), (std::vector<int>{0, 1, 2, 3}));
+  std::vector<double> targets;
+  for (const robot::Joint& j : d.joints) targets.push_back(j.home_rad);
   Host host(d);
   testing::Process sim({MTRF_SIM_BRIDGE, "--robot", robot, "--scene",
                         root + "/models/scenes/pincer_drawer.xml", "--lockstep", "--lcm-url", kUrl},
@@ -201,6 +204,7 @@ TEST(SimInTheLoop, PincerOpensToTheHandTargetOfItsActions) {
       << ctrl.log();
   host.command(command_t::VERB_START_SESSION, 1);
   const double open_rad = 0.7;
+  targets.back() = open_rad;
   int64_t answered = -1;
   for (int k = 0; k < 20; ++k) {  // 2 s of sim time
     ASSERT_TRUE(host.spin_until(
@@ -212,10 +216,13 @@ TEST(SimInTheLoop, PincerOpensToTheHandTargetOfItsActions) {
         << "no observation for step " << k << "\n"
         << ctrl.log();
     answered = host.obs->step;
-    host.act(*host.obs, {open_rad}, 1);
+    host.act(*host.obs, targets, 1);
   }
   ASSERT_TRUE(host.spin_until([&] { return host.obs && host.obs->step > answered; }, 10s));
   EXPECT_NEAR(host.obs->q[3], open_rad, 0.02) << "the pincer opened to the hand target";
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_NEAR(host.obs->q[j], targets[j], 0.02) << d.joints[j].name << " held at home";
+  }
   EXPECT_EQ(host.status->rejected_action, 0) << host.status->last_reject_reason;
   EXPECT_LE(host.worst_position_excess_rad, 1e-3) << host.worst_joint;
   ctrl.signal(SIGTERM);

@@ -127,14 +127,15 @@ TEST(DhandSawyerConfig, ModelPathsResolveAgainstTheRepositoryRoot) {
   EXPECT_FALSE(d.ee_site.empty());
 }
 
-// The pincer joint is kind hand, so action_t.hand_q_target[0] commands the opening (the IK site
-// pincer_site does not depend on it); it is the last joint, in its own action group.
-TEST(PincerConfig, IsAPlanarThreeLinkArmWithOneHandPincerJointOnOneBus) {
+// Every pincer joint is kind hand: action_t.hand_q_target commands shoulder, elbow, wrist and the
+// opening directly (the family's joint-space action; no IK). The opening is the last joint, in
+// its own action group.
+TEST(PincerConfig, IsAPlanarThreeLinkArmAndPincerAllCommandedByJointTargetsOnOneBus) {
   const Description d = load_description(source_path("config/robots/pincer.yaml"));
   EXPECT_EQ(d.id, "pincer0");
   EXPECT_EQ(d.n_joints(), 4);
-  EXPECT_EQ(d.arm_joints(), (std::vector<int>{0, 1, 2}));
-  EXPECT_EQ(d.hand_joints(), (std::vector<int>{3}));
+  EXPECT_TRUE(d.arm_joints().empty());
+  EXPECT_EQ(d.hand_joints(), (std::vector<int>{0, 1, 2, 3}));
   EXPECT_EQ(d.joints[3].action_group_index, d.action_group_index("pincer"));
   ASSERT_EQ(d.buses.size(), 1u);
   EXPECT_EQ(d.joints_on_bus(0).size(), 4u);

@@ -102,10 +102,12 @@ TEST_F(KinematicModelTest, IkStaysBoundedAndInsideSoftLimitsForUnreachableTarget
 // meet it, so the solver's weights decide what is given up. Orientation weighted 0.1 m/rad, the
 // site misses by at most 1 cm and by less than half the miss of a solve that weighs yaw as
 // position (1 m/rad: shoulder and elbow turn for the yaw; measured 2-26 mm against 0.7-9 mm).
-// Either way the wrist stays on its stop.
+// Either way the wrist stays on its stop. (The shipped pincer commands its joints directly, all of
+// kind hand; here its shoulder, elbow and wrist are made kind arm, an IK on a planar arm.)
 TEST(PincerKinematics, AWristOnItsStopLeavesThePositionToShoulderAndElbow) {
-  const robot::Description d =
+  robot::Description d =
       robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer.yaml");
+  for (int j = 0; j < 3; ++j) d.joints[static_cast<std::size_t>(j)].kind = robot::JointKind::arm;
   const MjcfModel model(d.resolve_path(d.models.kinematics_mjcf), d);
   IkSettings unweighted;
   unweighted.orientation_weight_m_per_rad = 1.0;

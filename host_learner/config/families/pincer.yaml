@@ -25,17 +25,10 @@ action:
   # (PincerSafety.SaturatedRandomActionsNeverFault), at 0.2 they do not.
   opening_range_rad: [0.0, 0.8]
   max_opening_step_rad: 0.2
-  max_ee_delta_m: 0.01        # as the hand-arm families: about 1 cm per policy step
-  # 0.15 was tried (fifth round, run R9): the same seed as R7 wound the shoulder round onto its
-  # stop with the elbow straight and the wrist on its stop, 0 grasps against R7's 11.
-  max_yaw_delta_rad: 0.05
-  # The yaw action turns the pincer only while the wrist stays inside this range (its soft range
-  # is +-1.95 rad, config/robots/pincer.yaml): at the wrist's stop the controller's IK turns the
-  # pincer with shoulder and elbow instead, and a policy pushing yaw there drove the elbow onto
-  # its stop too, a pose no site delta got out of (runs Z7, Z10, docs/training.md "Pincer").
-  # A wrist beyond the range (taken there by site moves at a held yaw) is turned back in by up
-  # to max_yaw_delta_rad per step (run R3 sat on the wrist's stop for most of 10k steps).
-  yaw_wrist_range_rad: [-1.8, 1.8]
+  # The arm is commanded in joint space: each of shoulder, elbow, wrist turns by at most this
+  # much per policy step from its measured angle (about 1.5 cm of site motion at full reach for
+  # the shoulder and elbow; 0.1 rad of pincer yaw for the wrist).
+  max_joint_step_rad: [0.04, 0.06, 0.1]
 
 # The drawer (models/scenes/pincer_drawer.xml, docs/models.md): body `drawer` is the interior's
 # centre; it slides along its -u axis as it opens. Drawer frame: u along axis_yaw_rad (toward the
@@ -74,10 +67,6 @@ tasks:
                                # Below it nothing paid closing near the block, and policies sat
                                # there open for 15-30k steps: Z1 (0.5), Z6, Z9 (0.7); Z6 then
                                # learned to grasp (docs/training.md "Pincer", third round)
-    aim_rate_rad: 0.0          # > 0: per step, the pincer's yaw is scripted to turn toward the
-                               # block and the policy's yaw action is ignored. Off: with 0.2 one
-                               # run of two grasped, but the scripted cycle's grasp inside the
-                               # open drawer (pointing along the drawer) no longer fit in a phase
     grasp_offset_m: 0.015      # grasp point ahead of pincer_site
     grasp_radius_m: 0.015      # block centre within 1.5 cm of the grasp point (the block is 4 cm)
     grasp_opening_max_rad: 0.3 # closed on the block (home opening 0.4 rad)

@@ -73,9 +73,8 @@ class PincerFamily final : public TaskFamily {
     table_z_m_ = config.number("arena.table_z_m", -2.0, 2.0);
     opening_range_rad_ = config.interval("action.opening_range_rad", 0.0, 2.0);
     max_opening_step_rad_ = config.number("action.max_opening_step_rad", 0.0, 2.0);
-    max_ee_delta_m_ = config.number("action.max_ee_delta_m", 0.0, 0.1);
-    max_yaw_delta_rad_ = config.number("action.max_yaw_delta_rad", 0.0, 0.5);
-    yaw_wrist_range_rad_ = config.interval("action.yaw_wrist_range_rad", -M_PI, M_PI);
+    const std::vector<double> step = config.numbers("action.max_joint_step_rad", 3, 0.0, 0.5);
+    std::copy(step.begin(), step.end(), max_joint_step_rad_.begin());
 
     const std::vector<double> closed = config.numbers("drawer.closed_xy_m", 2, -1.0, 1.0);
     interior_closed_xy_ = {closed[0], closed[1]};
@@ -92,7 +91,6 @@ class PincerFamily final : public TaskFamily {
     grasp_w_close_ = config.number(g + "close_weight", 0.0, 100.0);
     grasp_close_near_m_ = config.number(g + "close_near_m", 0.0, 1.0);
     grasp_approach_opening_rad_ = config.number(g + "approach_opening_rad", 0.0, 2.0);
-    grasp_aim_rate_rad_ = config.number(g + "aim_rate_rad", 0.0, 1.0);
     grasp_offset_m_ = config.number(g + "grasp_offset_m", 0.0, 0.1);
     grasp_radius_m_ = config.number(g + "grasp_radius_m", 0.0, 1.0);
     grasp_opening_max_rad_ = config.number(g + "grasp_opening_max_rad", 0.0, 2.0);
@@ -284,21 +282,20 @@ class PincerFamily final : public TaskFamily {
     const bool arm = (box.enable_mask & (1 << kArmBit)) != 0;
     const bool pincer = (box.enable_mask & (1 << kPincerBit)) != 0;
     action_t out{};
-    out.n_hand = 1;
-    out.hand_q_target = {pincer ? opening_target(obs.q.back(), u[0]) : obs.q.back()};
-    // The planar step is given ahead and to the left of the pincer (its measured yaw).
-    const double step_m = arm ? max_ee_delta_m_ : 0.0;
-    const auto step =
-        from_pincer(quat_to_euler_xyz(obs.ee_quat)[2], {step_m * u[1], step_m * u[2]});
-    out.ee_pos_target[0] = obs.ee_pos[0] + step[0];
-    out.ee_pos_target[1] = obs.ee_pos[1] + step[1];
-    out.ee_pos_target[2] = obs.ee_pos[2];  // planar robot: the height is not commanded
-    const double yaw_delta_rad = !arm ? 0.0
-                                 : task == kGrasp && grasp_aim_rate_rad_ > 0
-                                     ? aim_at_block(obs)
-                                     : max_yaw_delta_rad_ * u[3];
-    const double w[3] = {0.0, 0.0, within_wrist_range(obs, yaw_delta_rad)};
-    rotate_quat_world(obs.ee_quat, w, out.ee_quat_target);
+    // Every joint is commanded directly (config/robots/pincer.yaml: all of kind hand), in the
+    // robot's order: shoulder, elbow, wrist, then the opening. An arm joint's target is its
+    // measured angle plus at most max_joint_step_rad; the controller clamps it into the soft range.
+    out.n_hand = kJoints;
+    out.hand_q_target.resize(kJoints);
+    for (int j = 0; j < 3; ++j) {
+      const auto k = static_cast<std::size_t>(j);
+      out.hand_q_target[k] = obs.q[k] + (arm ? max_joint_step_rad_[k] * u[j + 1] : 0.0);
+    }
+    out.hand_q_target[3] = pincer ? opening_target(obs.q.back(), u[0]) : obs.q.back();
+    // No joint follows the end-effector target (the robot has no joint of kind arm): it is the
+    // measured pose, which keeps the controller's workspace clamp quiet.
+    std::copy(std::begin(obs.ee_pos), std::end(obs.ee_pos), out.ee_pos_target);
+    std::copy(std::begin(obs.ee_quat), std::end(obs.ee_quat), out.ee_quat_target);
     out.enable_mask = box.enable_mask;
     return out;
   }
@@ -318,35 +315,6 @@ class PincerFamily final : public TaskFamily {
     const double wanted_rad = lo + 0.5 * (u + 1.0) * (hi - lo);
     return std::clamp(wanted_rad, measured_rad - max_opening_step_rad_,
                       measured_rad + max_opening_step_rad_);
-  }
-  // The yaw turns the wrist only as far as action.yaw_wrist_range_rad: a yaw that would turn it
-  // further out is cut to what is left, a turn back in is kept, and a wrist already beyond the
-  // range is turned back in by up to max_yaw_delta_rad per step, whatever the action.
-  // Why the cut: at its stop the IK locks the wrist and turns the pincer with shoulder and elbow
-  // instead. Policies whose mean yaw action sat at -0.2..-0.8 for 20k steps (runs Z7, Z10)
-  // thereby drove the elbow onto its straight-arm stop as well, with the wrist at -1.97; the
-  // shoulder alone then moves the site on a circle, and neither reached the block again. Why
-  // the turn back: the IK serving the site's position at a held yaw also takes the wrist to its
-  // stop, and R3's policy spent 2000-2200 of 2500 steps there with the elbow folded at 2.4-2.5.
-  double within_wrist_range(const observation_t& obs, double yaw_delta_rad) const {
-    const double wrist_rad = obs.q[2];
-    const double out_lo = yaw_wrist_range_rad_[0] - wrist_rad;  // > 0: beyond the lower edge
-    const double out_hi = yaw_wrist_range_rad_[1] - wrist_rad;  // < 0: beyond the upper edge
-    return std::clamp(yaw_delta_rad, std::min(out_lo, max_yaw_delta_rad_),
-                      std::max(out_hi, -max_yaw_delta_rad_));
-  }
-  // Scripted aim of the grasp (tasks.grasp.aim_rate_rad > 0): the yaw turns toward the block,
-  // at most aim_rate_rad per step, and holds once the block is within kAimHold_m of the site
-  // (between the fingers the direction is the pincer's own). The policy's yaw action is then
-  // ignored. Why: a learned yaw wound the arm onto its joint stops (shoulder, elbow and wrist
-  // all at a soft limit), where no site delta moved it (seen in runs W5, W8 and W9 of
-  // docs/training.md "Pincer").
-  double aim_at_block(const observation_t& obs) const {
-    constexpr double kAimHold_m = 0.03;
-    const double dx = obs.object_pos[0] - obs.ee_pos[0], dy = obs.object_pos[1] - obs.ee_pos[1];
-    if (std::hypot(dx, dy) < kAimHold_m) return 0.0;
-    const double error = wrap_angle(std::atan2(dy, dx) - quat_to_euler_xyz(obs.ee_quat)[2]);
-    return std::clamp(error, -grasp_aim_rate_rad_, grasp_aim_rate_rad_);
   }
   std::array<double, 3> to_arena(const double (&p)[3]) const {
     return {p[0] - center_m_[0], p[1] - center_m_[1], p[2] - table_z_m_};
@@ -400,12 +368,13 @@ class PincerFamily final : public TaskFamily {
   std::string robot_file_, scene_file_, constants_json_;
   std::array<double, 2> center_m_{};
   double table_z_m_ = 0;
-  double max_opening_step_rad_ = 0, max_ee_delta_m_ = 0, max_yaw_delta_rad_ = 0;
-  std::array<double, 2> opening_range_rad_{}, yaw_wrist_range_rad_{};
+  double max_opening_step_rad_ = 0;
+  std::array<double, 2> opening_range_rad_{};
+  std::array<double, 3> max_joint_step_rad_{};
   std::array<double, 2> interior_closed_xy_{}, handle_closed_xy_{}, axis_{1, 0};
   std::array<double, 2> interior_half_uv_{};
   double grasp_w_reach_ = 0, grasp_w_align_ = 0, grasp_w_close_ = 0, grasp_close_near_m_ = 0;
-  double grasp_approach_opening_rad_ = 0, grasp_aim_rate_rad_ = 0;
+  double grasp_approach_opening_rad_ = 0;
   double grasp_offset_m_ = 0, grasp_radius_m_ = 0;
   double grasp_opening_max_rad_ = 0, grasp_bonus_ = 0;
   double fill_w_block_ = 0, fill_w_drawer_ = 0, fill_radius_m_ = 0, closed_tolerance_m_ = 0;

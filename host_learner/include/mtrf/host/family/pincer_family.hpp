@@ -23,9 +23,10 @@
 // centre minus grasp point (2), sin/cos of the block's yaw minus the pincer's (2), handle minus
 // hand (2), the closed drawer's interior centre minus the block (2).
 // Action (kActDim = 4, each in [-1, 1], clipped to the task's box): pincer opening (absolute,
-// -1 closed .. +1 open, at most action.max_opening_step_rad from the measured opening), ee planar
-// step ahead and to the left in the pincer's frame (its measured yaw), ee yaw delta. The ee keeps
-// its measured height; its orientation target is the measured one turned about world z.
+// -1 closed .. +1 open, at most action.max_opening_step_rad from the measured opening), then a
+// step of shoulder, elbow and wrist of at most action.max_joint_step_rad each from the measured
+// angles. Every joint is commanded directly (config/robots/pincer.yaml: all of kind hand, n_hand
+// 4); the end-effector target is the measured pose.
 #include <memory>
 #include <string>
 
