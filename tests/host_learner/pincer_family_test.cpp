@@ -112,6 +112,29 @@ TEST_F(PincerFamilyTest, FillDrawerWantsTheBlockInTheClosedDrawer) {
   EXPECT_FALSE(family_->success(task("fill_drawer"), at({0.33, -0.06}, {0, 0}, 0.2, 0.02)));
 }
 
+// The block's way in (tasks.fill_drawer lane_half_width_m 0.05, mouth_margin_m 0.04: the mouth
+// point M at u = -0.06 - 0.04 = -0.1 m in the drawer frame where the drawer is now).
+TEST_F(PincerFamilyTest, FillDrawerPaysTheBlocksWayRoundTheDrawersFrontNotThroughItsWall) {
+  const auto fill = [&](std::array<double, 2> block, double open) {
+    return family_->reward(task("fill_drawer"), at(block, {0, 0}, 0.2, open));
+  };
+  // Beside the left wall (u 0, v 0.1; 0.1 m from the interior in a straight line): back to M's
+  // line (0.1), across to M (0.1), in to the centre (0.1).
+  EXPECT_NEAR(fill(drawer_xy(0.0, 0.1), 0.0), -3.0, 1e-12);
+  // Beside the right wall the same way round.
+  EXPECT_NEAR(fill(drawer_xy(0.03, -0.12), 0.0), -10.0 * (0.13 + 0.12 + 0.1), 1e-12);
+  // In front of the mouth, off the lane: to M, then in.
+  EXPECT_NEAR(fill(drawer_xy(-0.2, 0.1), 0.0), -10.0 * (std::hypot(0.1, 0.1) + 0.1), 1e-12);
+  // In the lane: straight to the centre.
+  EXPECT_NEAR(fill(drawer_xy(-0.08, 0.03), 0.0), -10.0 * std::hypot(0.08, 0.03), 1e-12);
+  // The drawer 5 cm open: the lane and M move with it, the way ends in the closed drawer.
+  EXPECT_NEAR(fill(drawer_xy(0.0, 0.1, 0.05), 0.05), -10.0 * (0.1 + 0.1 + 0.15) - 0.5, 1e-12);
+  // Moving round the front corner pays at every step: M's line, then M, then the lane.
+  EXPECT_LT(fill(drawer_xy(0.0, 0.1), 0.0), fill(drawer_xy(-0.09, 0.1), 0.0));
+  EXPECT_LT(fill(drawer_xy(-0.11, 0.1), 0.0), fill(drawer_xy(-0.11, 0.02), 0.0));
+  EXPECT_LT(fill(drawer_xy(-0.11, 0.02), 0.0), fill(drawer_xy(-0.05, 0.02), 0.0));
+}
+
 TEST_F(PincerFamilyTest, PullOpenRewardsTheOpeningAndReachingTheHandle) {
   // Hand on the knob handle ((u, v) = (-0.12, -0.08) in the drawer frame, moved 0.13 m along
   // -u), 13 cm open: 50 * 0.13 + 10.

@@ -79,6 +79,13 @@ tasks:
                                # block pushed against the back wall (the interior is 0.12 m
                                # deep) is 4 cm behind it, so pushing the open drawer shut with
                                # the held block fills it
+    # The block's way in (pincer_family.cpp block_route_m): the lane in front of and inside the
+    # drawer, |v| <= lane_half_width_m (the interior is 0.15 m wide, the block 0.04 m), opens
+    # at the mouth point mouth_margin_m in front of the interior's open front; from beside the
+    # drawer the block is paid for going round its front corner to that point, not for being
+    # pressed against the outside of a side wall.
+    lane_half_width_m: 0.05
+    mouth_margin_m: 0.04
     closed_tolerance_m: 0.01
     success_bonus: 10.0
   pull_open:

@@ -21,9 +21,13 @@
 //                costs nothing and closing there pays at once (with a penalty on any opening
 //                near, -w_close opening, the policies learned to stay open just outside the
 //                zone). approach_opening_rad 0 switches the opening terms off.
-//   fill_drawer  -w_block |block_xy - interior_closed_xy| - w_drawer drawer_open + bonus
-//                [success]; success: block within fill_radius_m of the closed drawer's interior
-//                centre and the drawer closed (drawer_open < closed_tolerance_m).
+//   fill_drawer  -w_block route(block) - w_drawer drawer_open + bonus [success]; success: block
+//                within fill_radius_m of the closed drawer's interior centre and the drawer
+//                closed (drawer_open < closed_tolerance_m). route: how far the block still has to
+//                go into the closed drawer by a way its walls leave open (block_route_m below).
+//                With the straight distance, policies pressed the held block against the
+//                outside of the drawer's side wall, 13 cm from the interior, for thousands of
+//                steps (run J1, docs/training.md "Pincer", sixth round).
 //   pull_open    -w_reach |hand_xy - handle_xy| + w_open drawer_open + bonus [success];
 //                success: drawer_open > open_success_m.
 // Selection function (the cycle grasp -> fill_drawer -> pull_open -> grasp): success moves on;
@@ -100,6 +104,8 @@ class PincerFamily final : public TaskFamily {
     fill_w_block_ = config.number(f + "block_weight", 0.0, 100.0);
     fill_w_drawer_ = config.number(f + "drawer_weight", 0.0, 100.0);
     fill_radius_m_ = config.number(f + "fill_radius_m", 0.0, 1.0);
+    fill_mouth_margin_m_ = config.number(f + "mouth_margin_m", 0.0, 0.5);
+    fill_lane_half_width_m_ = config.number(f + "lane_half_width_m", 0.0, interior_half_uv_[1]);
     closed_tolerance_m_ = config.number(f + "closed_tolerance_m", 0.0, 1.0);
     fill_bonus_ = config.number(f + "success_bonus", 0.0, 1000.0);
 
@@ -211,8 +217,8 @@ class PincerFamily final : public TaskFamily {
         return success(kGrasp, s) ? r + grasp_bonus_ : r;
       }
       case kFillDrawer: {
-        const double r = -fill_w_block_ * block_to_interior_closed(s) -
-                         fill_w_drawer_ * std::max(0.0, s.drawer_open_m);
+        const double r =
+            -fill_w_block_ * block_route_m(s) - fill_w_drawer_ * std::max(0.0, s.drawer_open_m);
         return success(kFillDrawer, s) ? r + fill_bonus_ : r;
       }
       case kPullOpen: {
@@ -353,6 +359,23 @@ class PincerFamily final : public TaskFamily {
     return to_pincer(s.wrist_rot_x_rad,
                      {s.obj_pos_m[0] - s.hand_pos_m[0], s.obj_pos_m[1] - s.hand_pos_m[1]})[1];
   }
+  // How far the block still has to go into the closed drawer, by a way the drawer's walls leave
+  // open. In the drawer frame where the drawer is now (u toward its back, v to its left, origin
+  // the interior's centre), the lane is the strip |v| <= lane_half_width_m from the mouth point
+  // M (u = -interior half depth - mouth_margin_m, v = 0) on: from inside it, straight to the
+  // closed interior's centre; from beside the drawer, back along -u to M's line, then to M and in;
+  // from in front of it, to M and in. (No block fits behind the drawer: the scene's filler.)
+  double block_route_m(const TaskState& s) const {
+    const double mouth_u = -interior_half_uv_[0] - fill_mouth_margin_m_;
+    const double du = s.obj_pos_m[0] - (interior_closed_xy_[0] - axis_[0] * s.drawer_open_m);
+    const double dv = s.obj_pos_m[1] - (interior_closed_xy_[1] - axis_[1] * s.drawer_open_m);
+    const double u = axis_[0] * du + axis_[1] * dv, v = -axis_[1] * du + axis_[0] * dv;
+    if (std::abs(v) <= fill_lane_half_width_m_ && u >= mouth_u) return block_to_interior_closed(s);
+    const double back_to_mouth_line = std::max(0.0, u - mouth_u);
+    const double to_mouth = std::hypot(std::min(u, mouth_u) - mouth_u, v);
+    const double mouth_to_closed = std::max(0.0, s.drawer_open_m) - mouth_u;
+    return back_to_mouth_line + to_mouth + mouth_to_closed;
+  }
   double block_to_interior_closed(const TaskState& s) const {
     return std::hypot(s.obj_pos_m[0] - interior_closed_xy_[0],
                       s.obj_pos_m[1] - interior_closed_xy_[1]);
@@ -378,6 +401,7 @@ class PincerFamily final : public TaskFamily {
   double grasp_offset_m_ = 0, grasp_radius_m_ = 0;
   double grasp_opening_max_rad_ = 0, grasp_bonus_ = 0;
   double fill_w_block_ = 0, fill_w_drawer_ = 0, fill_radius_m_ = 0, closed_tolerance_m_ = 0;
+  double fill_mouth_margin_m_ = 0, fill_lane_half_width_m_ = 0;
   double fill_bonus_ = 0;
   double pull_w_reach_ = 0, pull_w_open_ = 0, open_success_m_ = 0, pull_bonus_ = 0;
   std::vector<ActionBox> boxes_;
