@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "mtrf/host/family/hand_arm_family.hpp"
+#include "mtrf/robot_description/loader.hpp"
 
 namespace mtrf::host {
 namespace {
@@ -257,6 +258,53 @@ TEST_F(PincerFamilyTest, ActionStepsTheArmJointsAndSetsTheOpening) {
       family_->action(task("grasp"), obs, std::vector<float>{0, NAN, INFINITY, 0}, 0);
   EXPECT_EQ(held.hand_q_target[0], 0.0);
   EXPECT_EQ(held.hand_q_target[1], 1.0);
+}
+
+// The arm's targets stay inside action.<joint>_range_rad, which lies inside the robot's soft
+// ranges (config/robots/pincer.yaml): saturated actions from any joint angle, even one beyond the
+// robot's hard range, never ask for a target the controller would clamp.
+TEST_F(PincerFamilyTest, ArmTargetsStayInsideTheRobotsSoftRanges) {
+  const robot::Description d =
+      robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer.yaml");
+  for (std::size_t j = 0; j < 3; ++j) {
+    const auto& l = d.joints[j].limits;
+    const double soft_lo = l.position_min_rad + l.soft_margin_rad;
+    const double soft_hi = l.position_max_rad - l.soft_margin_rad;
+    for (const double q : {l.position_min_rad - 0.1, soft_lo, 0.5 * (soft_lo + soft_hi), soft_hi,
+                           l.position_max_rad + 0.1}) {
+      for (const float u : {-1.0F, 1.0F}) {
+        observation_t obs = pincer_observation();
+        obs.q[j] = q;
+        std::vector<float> a(4, 0.0F);
+        a[j + 1] = u;
+        const double target = family_->action(task("grasp"), obs, a, 0).hand_q_target[j];
+        EXPECT_GT(target, soft_lo) << d.joints[j].name << " from " << q << " with " << u;
+        EXPECT_LT(target, soft_hi) << d.joints[j].name << " from " << q << " with " << u;
+      }
+    }
+  }
+}
+
+// Every task's reward costs action.edge_weight (1) per arm joint at the edge of its range
+// (shoulder +-6.2, elbow 0.25..2.45, wrist +-1.9), falling to 0 edge_band_rad (0.15) inside.
+TEST_F(PincerFamilyTest, EveryTaskPaysForArmJointsAtTheEdgeOfTheirRanges) {
+  TaskState mid = at({0.1, 0.2}, {0.3, 0.1}, 0.3, 0.0);
+  mid.hand_q_rad = {0.3, 0.0, 1.2, 0.0};
+  for (const char* name : {"grasp", "fill_drawer", "pull_open"}) {
+    const double r = family_->reward(task(name), mid);
+    TaskState s = mid;
+    s.hand_q_rad[3] = 1.9;  // wrist at its edge
+    EXPECT_NEAR(family_->reward(task(name), s), r - 1.0, 1e-12) << name;
+    s.hand_q_rad[3] = 1.9 - 0.075;  // half way into the band
+    EXPECT_NEAR(family_->reward(task(name), s), r - 0.5, 1e-12) << name;
+    s.hand_q_rad[3] = 1.95;  // beyond the edge: no more than at it
+    s.hand_q_rad[2] = 0.25;  // and the elbow straight to its edge
+    s.hand_q_rad[1] = -6.2 + 0.15;  // the shoulder just outside the band
+    EXPECT_NEAR(family_->reward(task(name), s), r - 2.0, 1e-12) << name;
+  }
+  // A CSV state (the opening only) has no arm joints: no cost.
+  EXPECT_NEAR(family_->reward(task("grasp"), at({0.1, 0.2}, {0.3, 0.1}, 0.3, 0.0)),
+              family_->reward(task("grasp"), mid), 1e-12);
 }
 
 TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {

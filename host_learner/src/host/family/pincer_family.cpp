@@ -30,6 +30,11 @@
 //                steps (run J1, docs/training.md "Pincer", sixth round).
 //   pull_open    -w_reach |hand_xy - handle_xy| + w_open drawer_open + bonus [success];
 //                success: drawer_open > open_success_m.
+// Every task's reward also pays -edge_weight per arm joint for being in the band of
+// edge_band_rad at the edge of its range (action.*_range_rad), linearly from 0 at the band's
+// inner side to the full weight at the edge: policies pushed joints onto their stops, where the
+// action moves nothing, for thousands of steps (runs J1-K2, docs/training.md "Pincer", sixth
+// round).
 // Selection function (the cycle grasp -> fill_drawer -> pull_open -> grasp): success moves on;
 // failure repeats, except that grasp goes on to fill_drawer when the block is in the drawer, and
 // fill_drawer goes back to grasp when the block is neither held nor in the drawer.
@@ -79,6 +84,11 @@ class PincerFamily final : public TaskFamily {
     max_opening_step_rad_ = config.number("action.max_opening_step_rad", 0.0, 2.0);
     const std::vector<double> step = config.numbers("action.max_joint_step_rad", 3, 0.0, 0.5);
     std::copy(step.begin(), step.end(), max_joint_step_rad_.begin());
+    arm_range_rad_ = {config.interval("action.shoulder_range_rad", -7.0, 7.0),
+                      config.interval("action.elbow_range_rad", -M_PI, M_PI),
+                      config.interval("action.wrist_range_rad", -M_PI, M_PI)};
+    edge_band_rad_ = config.number("action.edge_band_rad", 0.0, 1.0);
+    edge_weight_ = config.number("action.edge_weight", 0.0, 100.0);
 
     const std::vector<double> closed = config.numbers("drawer.closed_xy_m", 2, -1.0, 1.0);
     interior_closed_xy_ = {closed[0], closed[1]};
@@ -202,35 +212,7 @@ class PincerFamily final : public TaskFamily {
   }
 
   double reward(int task, const TaskState& s) const override {
-    const double opening = s.hand_q_rad.empty() ? 0.0 : s.hand_q_rad[0];
-    switch (task) {
-      case kGrasp: {
-        const double d = hand_to_block(s);
-        double r = -grasp_w_reach_ * d - grasp_w_align_ * std::abs(block_across_axis(s));
-        // Closing below approach_opening_rad pays near the block (d <= close_near_m: in full) and
-        // costs farther from it (d >= 3 close_near_m: in full), linearly between. A policy
-        // hovering 1 mm outside a sharp edge was never paid for closing (training: 15k steps
-        // at 1.6 cm with the edge at 1.5 cm).
-        const double closed_by = std::max(0.0, grasp_approach_opening_rad_ - opening);
-        const double near = std::clamp(2.0 - d / grasp_close_near_m_, -1.0, 1.0);
-        r += grasp_w_close_ * near * closed_by;
-        return success(kGrasp, s) ? r + grasp_bonus_ : r;
-      }
-      case kFillDrawer: {
-        const double r =
-            -fill_w_block_ * block_route_m(s) - fill_w_drawer_ * std::max(0.0, s.drawer_open_m);
-        return success(kFillDrawer, s) ? r + fill_bonus_ : r;
-      }
-      case kPullOpen: {
-        const auto handle = handle_xy(s);
-        const double r =
-            -pull_w_reach_ * std::hypot(s.hand_pos_m[0] - handle[0], s.hand_pos_m[1] - handle[1]) +
-            pull_w_open_ * s.drawer_open_m;
-        return success(kPullOpen, s) ? r + pull_bonus_ : r;
-      }
-      default: break;
-    }
-    throw FamilyError("family 'pincer': no task " + std::to_string(task));
+    return task_reward(task, s) - edge_weight_ * arm_edges(s);
   }
 
   bool success(int task, const TaskState& s) const override {
@@ -290,12 +272,14 @@ class PincerFamily final : public TaskFamily {
     action_t out{};
     // Every joint is commanded directly (config/robots/pincer.yaml: all of kind hand), in the
     // robot's order: shoulder, elbow, wrist, then the opening. An arm joint's target is its
-    // measured angle plus at most max_joint_step_rad; the controller clamps it into the soft range.
+    // measured angle plus at most max_joint_step_rad, kept inside action.<joint>_range_rad (inside
+    // the robot's soft ranges: a joint pushed beyond it by a contact is taken back in).
     out.n_hand = kJoints;
     out.hand_q_target.resize(kJoints);
     for (int j = 0; j < 3; ++j) {
       const auto k = static_cast<std::size_t>(j);
-      out.hand_q_target[k] = obs.q[k] + (arm ? max_joint_step_rad_[k] * u[j + 1] : 0.0);
+      const double step_rad = arm ? max_joint_step_rad_[k] * u[j + 1] : 0.0;
+      out.hand_q_target[k] = std::clamp(obs.q[k] + step_rad, arm_range_rad_[k][0], arm_range_rad_[k][1]);
     }
     out.hand_q_target[3] = pincer ? opening_target(obs.q.back(), u[0]) : obs.q.back();
     // No joint follows the end-effector target (the robot has no joint of kind arm): it is the
@@ -307,6 +291,51 @@ class PincerFamily final : public TaskFamily {
   }
 
  private:
+  // The task's own reward (the file's header), without the arm's edge cost.
+  double task_reward(int task, const TaskState& s) const {
+    const double opening = s.hand_q_rad.empty() ? 0.0 : s.hand_q_rad[0];
+    switch (task) {
+      case kGrasp: {
+        const double d = hand_to_block(s);
+        double r = -grasp_w_reach_ * d - grasp_w_align_ * std::abs(block_across_axis(s));
+        // Closing below approach_opening_rad pays near the block (d <= close_near_m: in full) and
+        // costs farther from it (d >= 3 close_near_m: in full), linearly between. A policy
+        // hovering 1 mm outside a sharp edge was never paid for closing (training: 15k steps
+        // at 1.6 cm with the edge at 1.5 cm).
+        const double closed_by = std::max(0.0, grasp_approach_opening_rad_ - opening);
+        const double near = std::clamp(2.0 - d / grasp_close_near_m_, -1.0, 1.0);
+        r += grasp_w_close_ * near * closed_by;
+        return success(kGrasp, s) ? r + grasp_bonus_ : r;
+      }
+      case kFillDrawer: {
+        const double r =
+            -fill_w_block_ * block_route_m(s) - fill_w_drawer_ * std::max(0.0, s.drawer_open_m);
+        return success(kFillDrawer, s) ? r + fill_bonus_ : r;
+      }
+      case kPullOpen: {
+        const auto handle = handle_xy(s);
+        const double r =
+            -pull_w_reach_ * std::hypot(s.hand_pos_m[0] - handle[0], s.hand_pos_m[1] - handle[1]) +
+            pull_w_open_ * s.drawer_open_m;
+        return success(kPullOpen, s) ? r + pull_bonus_ : r;
+      }
+      default: break;
+    }
+    throw FamilyError("family 'pincer': no task " + std::to_string(task));
+  }
+
+  // Sum over the arm joints of how deep each is in the band of edge_band_rad at the edge of its
+  // range: 0 inside, 1 at the edge (or beyond). 0 for a state without the arm's joints (a CSV row).
+  double arm_edges(const TaskState& s) const {
+    if (s.hand_q_rad.size() != 4 || edge_band_rad_ <= 0) return 0.0;
+    double sum = 0;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const double q = s.hand_q_rad[j + 1];
+      const double inside = std::min(q - arm_range_rad_[j][0], arm_range_rad_[j][1] - q);
+      sum += std::clamp(1.0 - inside / edge_band_rad_, 0.0, 1.0);
+    }
+    return sum;
+  }
   void check_joint_count(const observation_t& obs) const {
     if (obs.n_joints != kJoints || obs.q.size() != static_cast<std::size_t>(kJoints)) {
       throw FamilyError("family 'pincer': observation has " + std::to_string(obs.n_joints) +
@@ -394,6 +423,8 @@ class PincerFamily final : public TaskFamily {
   double max_opening_step_rad_ = 0;
   std::array<double, 2> opening_range_rad_{};
   std::array<double, 3> max_joint_step_rad_{};
+  std::array<std::array<double, 2>, 3> arm_range_rad_{};  // shoulder, elbow, wrist
+  double edge_band_rad_ = 0, edge_weight_ = 0;
   std::array<double, 2> interior_closed_xy_{}, handle_closed_xy_{}, axis_{1, 0};
   std::array<double, 2> interior_half_uv_{};
   double grasp_w_reach_ = 0, grasp_w_align_ = 0, grasp_w_close_ = 0, grasp_close_near_m_ = 0;
