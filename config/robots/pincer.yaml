@@ -62,14 +62,15 @@ joints:
     node_id: 1
     home_rad: 0.0
     limits:
-      # A full turn each way (soft range +-6.25 rad: a multi-turn servo, the wrist's and
-      # pincer's cables through a slip ring). At +-2.6 rad 16 % of the places a block can rest
-      # (the back of the arena) were graspable only with shoulder, elbow and wrist on their
-      # soft limits; at +-3.2 rad every place was, but a block just across the back from where
-      # the arm had wound to was reachable only the long way round, and the learned policy
-      # pushed on into the shoulder's stop instead (runs Z8, Q3; docs/training.md "Pincer").
-      position_min_rad: -6.3
-      position_max_rad: 6.3
+      # Two turns each way (soft range +-12.55 rad: a multi-turn servo, the wrist's and pincer's
+      # cables through a slip ring), and the policy sees the shoulder as sin, cos: the arm
+      # never has to unwind to reach a block. At +-6.3 rad (one turn) runs J1, J3 and L2 wound
+      # the shoulder onto its stop with the block just beyond it, a full turn back the other
+      # way (150+ policy steps at the shoulder's step); at +-2.6 and +-3.2 rad, the first
+      # rounds, blocks at the back of the arena were reachable only with every joint on a stop
+      # or the long way round (docs/training.md "Pincer").
+      position_min_rad: -12.6
+      position_max_rad: 12.6
       soft_margin_rad: 0.05
       velocity_rad_s: 2.0
       acceleration_rad_s2: 32.0
@@ -87,11 +88,12 @@ joints:
     node_id: 2
     home_rad: 1.0
     limits:
-      # Elbow bent one way only (soft range 0.2..2.55 rad). Chosen while the arm was moved by IK:
-      # one IK branch, and never the straight-arm singularity, where the policy's site deltas
-      # moved nothing (seen in training: elbow at 0, the site stuck 5 cm short of a block at the
-      # rim). Costs 2 mm of reach: the wrist axis 0.328 m from the shoulder at most, not 0.330 m.
-      position_min_rad: 0.1
+      # Bends both ways (soft range +-2.5 rad). With the arm moved by IK it bent one way only
+      # (0.2..2.5: one IK branch, and never the straight-arm singularity, where site deltas
+      # moved nothing); with joint steps neither matters, and a block by the base collar is
+      # graspable from both sides instead of one (0.15 m out: pincer yaws 46..151 degrees from
+      # the radial line, and now -151..-46 as well; docs/training.md "Pincer", sixth round).
+      position_min_rad: -2.6
       position_max_rad: 2.6
       soft_margin_rad: 0.1
       velocity_rad_s: 2.5

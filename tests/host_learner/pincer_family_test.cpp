@@ -54,7 +54,7 @@ TEST_F(PincerFamilyTest, ThreeTasksInACycleWithFillDrawerForward) {
             (std::vector<std::string>{"grasp", "fill_drawer", "pull_open"}));
   EXPECT_EQ(family_->forward_task(), task("fill_drawer"));
   for (int t = 0; t < 3; ++t) EXPECT_FALSE(family_->is_perturbation(t));
-  EXPECT_EQ(family_->obs_dim(), 32);
+  EXPECT_EQ(family_->obs_dim(), 33);
   EXPECT_EQ(family_->act_dim(), 4);
   EXPECT_EQ(family_->robot_file(), "config/robots/pincer.yaml");
   EXPECT_EQ(family_->scene_file(), "models/scenes/pincer_drawer.xml");
@@ -286,7 +286,7 @@ TEST_F(PincerFamilyTest, ArmTargetsStayInsideTheRobotsSoftRanges) {
 }
 
 // Every task's reward costs action.edge_weight (1) per arm joint at the edge of its range
-// (shoulder +-6.2, elbow 0.25..2.45, wrist +-1.9), falling to 0 edge_band_rad (0.15) inside.
+// (shoulder +-12.5, elbow +-2.45, wrist +-1.9), falling to 0 edge_band_rad (0.15) inside.
 TEST_F(PincerFamilyTest, EveryTaskPaysForArmJointsAtTheEdgeOfTheirRanges) {
   TaskState mid = at({0.1, 0.2}, {0.3, 0.1}, 0.3, 0.0);
   mid.hand_q_rad = {0.3, 0.0, 1.2, 0.0};
@@ -298,8 +298,8 @@ TEST_F(PincerFamilyTest, EveryTaskPaysForArmJointsAtTheEdgeOfTheirRanges) {
     s.hand_q_rad[3] = 1.9 - 0.075;  // half way into the band
     EXPECT_NEAR(family_->reward(task(name), s), r - 0.5, 1e-12) << name;
     s.hand_q_rad[3] = 1.95;  // beyond the edge: no more than at it
-    s.hand_q_rad[2] = 0.25;  // and the elbow straight to its edge
-    s.hand_q_rad[1] = -6.2 + 0.15;  // the shoulder just outside the band
+    s.hand_q_rad[2] = -2.45;  // and the elbow folded to its edge
+    s.hand_q_rad[1] = -12.5 + 0.15;  // the shoulder just outside the band
     EXPECT_NEAR(family_->reward(task(name), s), r - 2.0, 1e-12) << name;
   }
   // A CSV state (the opening only) has no arm joints: no cost.
@@ -311,7 +311,7 @@ TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
   TaskState s = at({0.1, 0.2}, {0.0, 0.1}, 0.3, 0.05);
   s.hand_q_rad = {0.3, 0.1, 1.2, -0.4};
   s.wrist_rot_x_rad = M_PI / 2;  // the pincer points along world +y
-  std::vector<float> f(32);
+  std::vector<float> f(33);
   family_->features(s, f);
   EXPECT_FLOAT_EQ(f[0], 0.1F);
   EXPECT_FLOAT_EQ(f[10], 0.3F);
@@ -320,25 +320,26 @@ TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
   const auto handle = drawer_xy(-0.12, -0.08, 0.05);
   EXPECT_FLOAT_EQ(f[15], static_cast<float>(handle[0] - 0.0));  // handle minus hand
   EXPECT_FLOAT_EQ(f[16], static_cast<float>(handle[1] - 0.1));
-  EXPECT_FLOAT_EQ(f[17], 0.1F);  // shoulder, elbow, wrist
-  EXPECT_FLOAT_EQ(f[18], 1.2F);
-  EXPECT_FLOAT_EQ(f[19], -0.4F);
-  for (int i = 20; i < 24; ++i) EXPECT_FLOAT_EQ(f[i], 0.0F) << "no velocities in the state";
+  EXPECT_FLOAT_EQ(f[17], std::sin(0.1F));  // the shoulder as sin, cos; elbow, wrist
+  EXPECT_FLOAT_EQ(f[18], std::cos(0.1F));
+  EXPECT_FLOAT_EQ(f[19], 1.2F);
+  EXPECT_FLOAT_EQ(f[20], -0.4F);
+  for (int i = 21; i < 25; ++i) EXPECT_FLOAT_EQ(f[i], 0.0F) << "no velocities in the state";
   s.joint_qd_rad_s = {0.5, -0.25, 1.0, 2.0};  // shoulder, elbow, wrist, pincer (observation order)
   family_->features(s, f);
-  EXPECT_FLOAT_EQ(f[20], 0.5F);
-  EXPECT_FLOAT_EQ(f[23], 2.0F);
+  EXPECT_FLOAT_EQ(f[21], 0.5F);
+  EXPECT_FLOAT_EQ(f[24], 2.0F);
   // In the pincer's frame (ahead = world +y, left = world -x): the block minus the grasp point
   // 1.5 cm ahead of the site, (0.1, 0.2) - (0.0, 0.115); the block's yaw 0 is -pi/2 from the
   // pincer's; the handle minus the hand; the closed interior (0.33, -0.06) minus the block.
-  EXPECT_NEAR(f[24], 0.085F, 1e-6);
-  EXPECT_NEAR(f[25], -0.1F, 1e-6);
-  EXPECT_NEAR(f[26], -1.0F, 1e-6);
-  EXPECT_NEAR(f[27], 0.0F, 1e-6);
-  EXPECT_NEAR(f[28], static_cast<float>(handle[1] - 0.1), 1e-6);
-  EXPECT_NEAR(f[29], static_cast<float>(-handle[0]), 1e-6);
-  EXPECT_NEAR(f[30], -0.26F, 1e-6);
-  EXPECT_NEAR(f[31], -0.23F, 1e-6);
+  EXPECT_NEAR(f[25], 0.085F, 1e-6);
+  EXPECT_NEAR(f[26], -0.1F, 1e-6);
+  EXPECT_NEAR(f[27], -1.0F, 1e-6);
+  EXPECT_NEAR(f[28], 0.0F, 1e-6);
+  EXPECT_NEAR(f[29], static_cast<float>(handle[1] - 0.1), 1e-6);
+  EXPECT_NEAR(f[30], static_cast<float>(-handle[0]), 1e-6);
+  EXPECT_NEAR(f[31], -0.26F, 1e-6);
+  EXPECT_NEAR(f[32], -0.23F, 1e-6);
   // A state with the opening only (as from a CSV row) has no arm joints to observe.
   s.hand_q_rad = {0.3};
   EXPECT_THROW(family_->features(s, f), FamilyError);

@@ -69,7 +69,7 @@ const std::vector<std::string>& pincer_groups() {
 class PincerFamily final : public TaskFamily {
  public:
   static constexpr int kJoints = 4;  // shoulder, elbow, wrist, pincer
-  static constexpr int kObsDim = 32;
+  static constexpr int kObsDim = 33;
   static constexpr int kActDim = 4;
   static constexpr int kArmBit = 0;
   static constexpr int kPincerBit = 1;
@@ -84,7 +84,7 @@ class PincerFamily final : public TaskFamily {
     max_opening_step_rad_ = config.number("action.max_opening_step_rad", 0.0, 2.0);
     const std::vector<double> step = config.numbers("action.max_joint_step_rad", 3, 0.0, 0.5);
     std::copy(step.begin(), step.end(), max_joint_step_rad_.begin());
-    arm_range_rad_ = {config.interval("action.shoulder_range_rad", -7.0, 7.0),
+    arm_range_rad_ = {config.interval("action.shoulder_range_rad", -50.0, 50.0),
                       config.interval("action.elbow_range_rad", -M_PI, M_PI),
                       config.interval("action.wrist_range_rad", -M_PI, M_PI)};
     edge_band_rad_ = config.number("action.edge_band_rad", 0.0, 1.0);
@@ -148,7 +148,7 @@ class PincerFamily final : public TaskFamily {
   void features(const TaskState& s, std::span<float> out) const override {
     if (out.size() != static_cast<std::size_t>(kObsDim) || s.hand_q_rad.size() != 4) {
       throw FamilyError(
-          "family 'pincer': features needs 32 values and a state with 4 joints (opening, "
+          "family 'pincer': features needs 33 values and a state with 4 joints (opening, "
           "shoulder, elbow, wrist)");
     }
     std::size_t k = 0;
@@ -165,9 +165,12 @@ class PincerFamily final : public TaskFamily {
     const auto handle = handle_xy(s);
     put(handle[0] - s.hand_pos_m[0]);
     put(handle[1] - s.hand_pos_m[1]);
-    // The arm's joints: one site pose has two IK branches (elbow left or right) with different
-    // reachable yaws, and random actions do cross from one to the other (seen in training).
-    for (std::size_t j = 1; j < 4; ++j) put(s.hand_q_rad[j]);
+    // The arm's joints, which the action steps. The shoulder turns two turns each way and is seen
+    // as sin, cos: a policy that learned a grasp at one winding knows it at the next (run J1's
+    // grasp policy, which had learned at shoulder 0.4 rad, did not at 3.4-5.8).
+    put(std::sin(s.hand_q_rad[1]));
+    put(std::cos(s.hand_q_rad[1]));
+    for (std::size_t j = 2; j < 4; ++j) put(s.hand_q_rad[j]);
     // The velocities: an action's move takes more than one policy step to finish (the limiter's
     // jerk and acceleration limits, PD tracking), so without them the next state is not a
     // function of this state and action (measured: a step's action correlated more with the next

@@ -16,9 +16,9 @@
 // (predicates and rewards read only the opening: a CSV state needs only hand_q0), drawer_open =
 // how far the drawer body has slid from its closed place along the drawer's -u axis (SceneBodies,
 // world frame; pincer.yaml drawer.*).
-// Observation features (kObsDim = 32): object position (3), sin/cos object yaw (2), hand position
+// Observation features (kObsDim = 33): object position (3), sin/cos object yaw (2), hand position
 // (3), sin/cos hand yaw (2), opening (1), object minus hand (3), drawer opening (1), drawer handle
-// minus hand in xy (2), shoulder, elbow, wrist (3), the 4 joint velocities (shoulder, elbow,
+// minus hand in xy (2), sin/cos shoulder (2), elbow, wrist (2), the 4 joint velocities (shoulder, elbow,
 // wrist, pincer; rad/s); then in the pincer's frame (ahead along its axis, to its left): block
 // centre minus grasp point (2), sin/cos of the block's yaw minus the pincer's (2), handle minus
 // hand (2), the closed drawer's interior centre minus the block (2).
