@@ -58,7 +58,7 @@
       <!-- Link lengths 0.18 / 0.15 / 0.04 m + 0.06 m fingers: full reach 0.43 m, inside the
            walls of the pincer arena (0.45 m). -->
       <body name="pincer_l1" pos="0 0 0.08">
-        <joint class="pincer_link" name="shoulder" range="-12.6 12.6"/>
+        <joint class="pincer_link" name="shoulder" range="-12.4 12.4"/>
         <geom class="pincer_link" name="pincer_l1_geom" fromto="0 0 0 0.18 0 0" size="0.015" mass="0.3"/>
         <body name="pincer_l2" pos="0.18 0 0">
           <joint class="pincer_link" name="elbow" range="-2.6 2.6"/>

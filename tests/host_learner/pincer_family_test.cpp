@@ -286,7 +286,7 @@ TEST_F(PincerFamilyTest, ArmTargetsStayInsideTheRobotsSoftRanges) {
 }
 
 // Every task's reward costs action.edge_weight (1) per arm joint at the edge of its range
-// (shoulder +-12.5, elbow +-2.45, wrist +-1.9), falling to 0 edge_band_rad (0.15) inside.
+// (shoulder +-12.3, elbow +-2.45, wrist +-1.9), falling to 0 edge_band_rad (0.15) inside.
 TEST_F(PincerFamilyTest, EveryTaskPaysForArmJointsAtTheEdgeOfTheirRanges) {
   TaskState mid = at({0.1, 0.2}, {0.3, 0.1}, 0.3, 0.0);
   mid.hand_q_rad = {0.3, 0.0, 1.2, 0.0};
@@ -299,7 +299,7 @@ TEST_F(PincerFamilyTest, EveryTaskPaysForArmJointsAtTheEdgeOfTheirRanges) {
     EXPECT_NEAR(family_->reward(task(name), s), r - 0.5, 1e-12) << name;
     s.hand_q_rad[3] = 1.95;  // beyond the edge: no more than at it
     s.hand_q_rad[2] = -2.45;  // and the elbow folded to its edge
-    s.hand_q_rad[1] = -12.5 + 0.15;  // the shoulder just outside the band
+    s.hand_q_rad[1] = -12.3 + 0.15;  // the shoulder just outside the band
     EXPECT_NEAR(family_->reward(task(name), s), r - 2.0, 1e-12) << name;
   }
   // A CSV state (the opening only) has no arm joints: no cost.

@@ -30,12 +30,12 @@ action:
   # the shoulder and elbow; 0.1 rad of pincer yaw for the wrist).
   max_joint_step_rad: [0.04, 0.06, 0.1]
   # Each arm joint's target stays inside its range (inside the soft ranges of
-  # config/robots/pincer.yaml: +-12.55, +-2.5, +-1.95), and every task's reward costs
+  # config/robots/pincer.yaml: +-12.35, +-2.5, +-1.95), and every task's reward costs
   # edge_weight per joint at the range's edge, falling linearly to 0 edge_band_rad inside it.
   # Without the cost, policies held joints on their stops (the action moving nothing there) for
   # thousands of steps: the wrist on +1.95 in runs J1, J3, K2, the elbow straight in K2
   # (docs/training.md "Pincer", sixth round).
-  shoulder_range_rad: [-12.5, 12.5]
+  shoulder_range_rad: [-12.3, 12.3]
   elbow_range_rad: [-2.45, 2.45]
   wrist_range_rad: [-1.9, 1.9]
   edge_band_rad: 0.15
