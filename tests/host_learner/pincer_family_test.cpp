@@ -297,8 +297,8 @@ TEST_F(PincerFamilyTest, EveryTaskPaysForArmJointsAtTheEdgeOfTheirRanges) {
     EXPECT_NEAR(family_->reward(task(name), s), r - 1.0, 1e-12) << name;
     s.hand_q_rad[3] = 1.9 - 0.075;  // half way into the band
     EXPECT_NEAR(family_->reward(task(name), s), r - 0.5, 1e-12) << name;
-    s.hand_q_rad[3] = 1.95;  // beyond the edge: no more than at it
-    s.hand_q_rad[2] = -2.45;  // and the elbow folded to its edge
+    s.hand_q_rad[3] = 1.95;          // beyond the edge: no more than at it
+    s.hand_q_rad[2] = -2.45;         // and the elbow folded to its edge
     s.hand_q_rad[1] = -12.3 + 0.15;  // the shoulder just outside the band
     EXPECT_NEAR(family_->reward(task(name), s), r - 2.0, 1e-12) << name;
   }

@@ -282,7 +282,8 @@ class PincerFamily final : public TaskFamily {
     for (int j = 0; j < 3; ++j) {
       const auto k = static_cast<std::size_t>(j);
       const double step_rad = arm ? max_joint_step_rad_[k] * u[j + 1] : 0.0;
-      out.hand_q_target[k] = std::clamp(obs.q[k] + step_rad, arm_range_rad_[k][0], arm_range_rad_[k][1]);
+      out.hand_q_target[k] =
+          std::clamp(obs.q[k] + step_rad, arm_range_rad_[k][0], arm_range_rad_[k][1]);
     }
     out.hand_q_target[3] = pincer ? opening_target(obs.q.back(), u[0]) : obs.q.back();
     // No joint follows the end-effector target (the robot has no joint of kind arm): it is the

@@ -18,10 +18,10 @@
 // world frame; pincer.yaml drawer.*).
 // Observation features (kObsDim = 33): object position (3), sin/cos object yaw (2), hand position
 // (3), sin/cos hand yaw (2), opening (1), object minus hand (3), drawer opening (1), drawer handle
-// minus hand in xy (2), sin/cos shoulder (2), elbow, wrist (2), the 4 joint velocities (shoulder, elbow,
-// wrist, pincer; rad/s); then in the pincer's frame (ahead along its axis, to its left): block
-// centre minus grasp point (2), sin/cos of the block's yaw minus the pincer's (2), handle minus
-// hand (2), the closed drawer's interior centre minus the block (2).
+// minus hand in xy (2), sin/cos shoulder (2), elbow, wrist (2), the 4 joint velocities
+// (shoulder, elbow, wrist, pincer; rad/s); then in the pincer's frame (ahead along its axis, to
+// its left): block centre minus grasp point (2), sin/cos of the block's yaw minus the pincer's
+// (2), handle minus hand (2), the closed drawer's interior centre minus the block (2).
 // Action (kActDim = 4, each in [-1, 1], clipped to the task's box): pincer opening (absolute,
 // -1 closed .. +1 open, at most action.max_opening_step_rad from the measured opening), then a
 // step of shoulder, elbow and wrist of at most action.max_joint_step_rad each from the measured
