@@ -65,11 +65,11 @@ joints:
       # Almost two turns each way (soft range +-12.35 rad; the wire's position scale ends at
       # +-12.5, docs/can_protocol.md): a multi-turn servo, the wrist's and pincer's cables through
       # a slip ring. The policy sees the shoulder as sin, cos, and the arm need not unwind to
-      # reach a block. At +-6.3 rad (one turn) runs J1, J3 and L2 wound
-      # the shoulder onto its stop with the block just beyond it, a full turn back the other
-      # way (150+ policy steps at the shoulder's step); at +-2.6 and +-3.2 rad, the first
-      # rounds, blocks at the back of the arena were reachable only with every joint on a stop
-      # or the long way round (docs/training.md "Pincer").
+      # reach a block. At +-6.3 rad (one turn) runs J1, J3 and L2 wound the shoulder onto its
+      # stop with the block just beyond it, a full turn back the other way (150+ policy steps
+      # at the shoulder's step); at +-2.6 and +-3.2 rad, the first rounds, blocks at the back of
+      # the arena were reachable only with every joint on a stop or the long way round
+      # (docs/training.md "Pincer").
       position_min_rad: -12.4
       position_max_rad: 12.4
       soft_margin_rad: 0.05

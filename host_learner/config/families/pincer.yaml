@@ -34,7 +34,8 @@ action:
   # edge_weight per joint at the range's edge, falling linearly to 0 edge_band_rad inside it.
   # Without the cost, policies held joints on their stops (the action moving nothing there) for
   # thousands of steps: the wrist on +1.95 in runs J1, J3, K2, the elbow straight in K2
-  # (docs/training.md "Pincer", sixth round).
+  # (docs/training.md "Pincer", sixth round). With it, O3 still held the wrist on a stop by the
+  # base collar for up to 3144 of 5000 steps.
   shoulder_range_rad: [-12.3, 12.3]
   elbow_range_rad: [-2.45, 2.45]
   wrist_range_rad: [-1.9, 1.9]

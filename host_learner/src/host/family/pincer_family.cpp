@@ -165,9 +165,9 @@ class PincerFamily final : public TaskFamily {
     const auto handle = handle_xy(s);
     put(handle[0] - s.hand_pos_m[0]);
     put(handle[1] - s.hand_pos_m[1]);
-    // The arm's joints, which the action steps. The shoulder turns two turns each way and is seen
-    // as sin, cos: a policy that learned a grasp at one winding knows it at the next (run J1's
-    // grasp policy, which had learned at shoulder 0.4 rad, did not at 3.4-5.8).
+    // The arm's joints, which the action steps. The shoulder turns almost two turns each way and
+    // is seen as sin, cos: a policy that learned a grasp at one winding knows it at the next (run
+    // J1's grasp policy, which had learned at shoulder 0.4 rad, did not at 3.4-5.8).
     put(std::sin(s.hand_q_rad[1]));
     put(std::cos(s.hand_q_rad[1]));
     for (std::size_t j = 2; j < 4; ++j) put(s.hand_q_rad[j]);
