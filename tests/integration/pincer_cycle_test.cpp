@@ -32,6 +32,7 @@
 #include <gtest/gtest.h>
 
 #include "host_fixture.hpp"
+#include "mtrf/host/family/hand_arm_family.hpp"
 #include "mtrf/host/family/pincer_family.hpp"
 #include "mtrf/host/robot_env.hpp"
 #include "mtrf/host/task_family.hpp"
@@ -130,8 +131,9 @@ class PincerStack {
     const double turn = std::clamp(wrap(yaw - state_.wrist_rot_x_rad), -kYawStep_rad, kYawStep_rad);
     rt::Pose target;
     target.pos_m = {obs_.ee_pos[0] + dx / shrink, obs_.ee_pos[1] + dy / shrink, obs_.ee_pos[2]};
-    const double about_z[4] = {std::cos(turn / 2), 0.0, 0.0, std::sin(turn / 2)};
-    mju_mulQuat(target.quat_wxyz.data(), about_z, obs_.ee_quat);
+    double turned[4];
+    host::rotate_quat_world(obs_.ee_quat, {0.0, 0.0, turn}, turned);
+    std::copy(std::begin(turned), std::end(turned), target.quat_wxyz.begin());
     std::vector<double> q(obs_.q.begin(), obs_.q.end());
     ik_.solve(target, q.data());
     double scale = 1.0;

@@ -400,9 +400,7 @@ class PincerFamily final : public TaskFamily {
   // from in front of it, to M and in. (No block fits behind the drawer: the scene's filler.)
   double block_route_m(const TaskState& s) const {
     const double mouth_u = -interior_half_uv_[0] - fill_mouth_margin_m_;
-    const double du = s.obj_pos_m[0] - (interior_closed_xy_[0] - axis_[0] * s.drawer_open_m);
-    const double dv = s.obj_pos_m[1] - (interior_closed_xy_[1] - axis_[1] * s.drawer_open_m);
-    const double u = axis_[0] * du + axis_[1] * dv, v = -axis_[1] * du + axis_[0] * dv;
+    const auto [u, v] = block_in_drawer_frame(s);
     if (std::abs(v) <= fill_lane_half_width_m_ && u >= mouth_u) return block_to_interior_closed(s);
     const double back_to_mouth_line = std::max(0.0, u - mouth_u);
     const double to_mouth = std::hypot(std::min(u, mouth_u) - mouth_u, v);
@@ -415,10 +413,15 @@ class PincerFamily final : public TaskFamily {
   }
   // The block inside the drawer's interior where the drawer is now.
   bool block_in_drawer(const TaskState& s) const {
+    const auto [u, v] = block_in_drawer_frame(s);
+    return std::abs(u) < interior_half_uv_[0] && std::abs(v) < interior_half_uv_[1];
+  }
+  // The block centre (u, v) in the drawer frame where the drawer is now (origin the interior's
+  // centre, u along axis_, v to its left).
+  std::array<double, 2> block_in_drawer_frame(const TaskState& s) const {
     const double dx = s.obj_pos_m[0] - (interior_closed_xy_[0] - axis_[0] * s.drawer_open_m);
     const double dy = s.obj_pos_m[1] - (interior_closed_xy_[1] - axis_[1] * s.drawer_open_m);
-    return std::abs(axis_[0] * dx + axis_[1] * dy) < interior_half_uv_[0] &&
-           std::abs(-axis_[1] * dx + axis_[0] * dy) < interior_half_uv_[1];
+    return {axis_[0] * dx + axis_[1] * dy, -axis_[1] * dx + axis_[0] * dy};
   }
 
   std::string robot_file_, scene_file_, constants_json_;

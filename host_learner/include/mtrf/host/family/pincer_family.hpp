@@ -12,10 +12,10 @@
 // host_learner/config/families/pincer.yaml.
 //
 // State: hand_pos = pincer_site (the ee site), wrist_rot_x = the ee yaw (XYZ Euler z), hand_q =
-// [pincer opening (the last joint, the robot's only hand joint), shoulder, elbow, wrist]
-// (predicates and rewards read only the opening: a CSV state needs only hand_q0), drawer_open =
-// how far the drawer body has slid from its closed place along the drawer's -u axis (SceneBodies,
-// world frame; pincer.yaml drawer.*).
+// [pincer opening (the robot's last joint), shoulder, elbow, wrist] (predicates read only the
+// opening, so a CSV state needs only hand_q0; the rewards' edge cost reads the arm joints when
+// present), drawer_open = how far the drawer body has slid from its closed place along the
+// drawer's -u axis (SceneBodies, world frame; pincer.yaml drawer.*).
 // Observation features (kObsDim = 33): object position (3), sin/cos object yaw (2), hand position
 // (3), sin/cos hand yaw (2), opening (1), object minus hand (3), drawer opening (1), drawer handle
 // minus hand in xy (2), sin/cos shoulder (2), elbow, wrist (2), the 4 joint velocities
