@@ -89,13 +89,17 @@ joints:
     node_id: 2
     home_rad: 1.0
     limits:
-      # Bends both ways (soft range +-2.5 rad). With the arm moved by IK it bent one way only
+      # Bends both ways (soft range +-2.85 rad). With the arm moved by IK it bent one way only
       # (0.2..2.5: one IK branch, and never the straight-arm singularity, where site deltas
       # moved nothing); with joint steps neither matters, and a block by the base collar is
-      # graspable from both sides instead of one (0.15 m out: pincer yaws 46..151 degrees from
-      # the radial line, and now -151..-46 as well; docs/training.md "Pincer", sixth round).
-      position_min_rad: -2.6
-      position_max_rad: 2.6
+      # graspable from both sides instead of one (docs/training.md "Pincer", sixth round).
+      # Folded to 2.8 rad (the family's action range) the wrist comes within 0.063 m of the
+      # shoulder, so the pincer can point straight out at a block against the collar (0.18 m
+      # out); at +-2.5 it could not (the wrist >= 0.093 m out), and runs left such blocks
+      # alone for the rest of the run (seventh round). The links pass over each other (the
+      # robot model has no self-contact).
+      position_min_rad: -2.95
+      position_max_rad: 2.95
       soft_margin_rad: 0.1
       velocity_rad_s: 2.5
       acceleration_rad_s2: 40.0

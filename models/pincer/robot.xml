@@ -16,7 +16,8 @@
   actuated) is tied to it by a joint equality (q_mirror = q_pincer) and turns the other way.
 
   Contact bits as in models/dhand_sawyer/robot.xml: links contype 2 / conaffinity 1 (environment
-  only); fingers contype 4 / conaffinity 9 (environment and objects).
+  only); fingers contype 4 / conaffinity 9 (environment and objects). The pincer scene puts its
+  fence on bit 16, which only the block touches (models/scenes/pincer_drawer.xml).
 -->
 <mujoco model="pincer">
   <compiler angle="radian" eulerseq="XYZ" inertiafromgeom="true"/>
@@ -61,7 +62,7 @@
         <joint class="pincer_link" name="shoulder" range="-12.4 12.4"/>
         <geom class="pincer_link" name="pincer_l1_geom" fromto="0 0 0 0.18 0 0" size="0.015" mass="0.3"/>
         <body name="pincer_l2" pos="0.18 0 0">
-          <joint class="pincer_link" name="elbow" range="-2.6 2.6"/>
+          <joint class="pincer_link" name="elbow" range="-2.95 2.95"/>
           <geom class="pincer_link" name="pincer_l2_geom" fromto="0 0 0 0.15 0 0" size="0.013" mass="0.2"/>
           <body name="pincer_l3" pos="0.15 0 0">
             <joint class="pincer_link" name="wrist" range="-2.0 2.0" armature="0.005" damping="0.1"/>

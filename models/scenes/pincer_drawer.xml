@@ -10,8 +10,17 @@
     with the drawer); site arena_site (box = arena interior).
   The drawer is a frame on the table (back and two sides, open front, no bottom plate) with a knob
   handle on a post ahead of its right side: a held block goes in through the open front, pulling
-  the drawer open drags a block at the back out with the back wall. Drawer geoms use contact bit 1 with conaffinity 0, so the drawer never touches
-  its rails or the table (the slide joint carries it) but does touch the block and the pincer.
+  the drawer open drags a block at the back out with the back wall.
+  Contact bits (conaffinity 0 for everything static or carried by a joint):
+    1  the table, the knob and its post: touched by the block and the pincer;
+    16 the fence (walls, corner cuts, the base collar, the drawer's rails) and the drawer's
+       frame (back and sides): touched by the block only. The pincer works in a layer above the
+       fence (our abstraction: the paper does not describe its pincer's contacts): it moves the
+       block and pulls the knob, and the block moves the drawer's frame. With the fence solid for the pincer too,
+       reset-free runs lost thousands of steps with a finger pressed on a wall, a corner cut or
+       the drawer's outside, every action moving nothing (docs/training.md "Pincer", seventh
+       round).
+  The drawer never touches its rails or the table (the slide joint carries it).
 -->
 <mujoco model="pincer_drawer">
   <compiler angle="radian" eulerseq="XYZ" inertiafromgeom="true"/>
@@ -22,12 +31,19 @@
     <default class="pd_static">
       <geom contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001" rgba="0.55 0.45 0.35 1"/>
     </default>
+    <default class="pd_fence">
+      <geom contype="16" conaffinity="0" condim="3" friction="0.8 0.005 0.0001" rgba="0.55 0.45 0.35 1"/>
+    </default>
     <default class="pd_drawer">
       <geom type="box" contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
             rgba="0.6 0.4 0.25 1"/>
     </default>
+    <default class="pd_drawer_frame">
+      <geom type="box" contype="16" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
+            rgba="0.6 0.4 0.25 1"/>
+    </default>
     <default class="pd_object">
-      <geom contype="8" conaffinity="15" condim="4" friction="0.8 0.01 0.0002" rgba="0.9 0.55 0.1 1"/>
+      <geom contype="8" conaffinity="31" condim="4" friction="0.8 0.01 0.0002" rgba="0.9 0.55 0.1 1"/>
     </default>
   </default>
 
@@ -46,29 +62,31 @@
          between the drawer's back and the front-left cut. -->
     <geom class="pd_static" name="table" type="box" pos="0 0 -0.025" size="0.6 0.6 0.025"
           rgba="0.75 0.7 0.6 1"/>
-    <geom class="pd_static" name="wall_back" type="box" pos="-0.39 0 0.1" size="0.01 0.40 0.1"/>
-    <geom class="pd_static" name="wall_front" type="box" pos="0.46 0 0.1" size="0.01 0.40 0.1"/>
-    <geom class="pd_static" name="wall_left" type="box" pos="0.03 0.39 0.1" size="0.43 0.01 0.1"/>
-    <geom class="pd_static" name="wall_right" type="box" pos="0.03 -0.39 0.1" size="0.43 0.01 0.1"/>
-    <!-- Collar round the robot's base, 0.04 m high (the block's height; the links pass over it,
-         the fingers do not): a block pushed toward the base stops with its centre >= 0.14 m out.
-         Nearer in, the pincer cannot point at it (the elbow's stop keeps the wrist >= 0.093 m
-         from the shoulder), and reset-free training left it there for good (docs/training.md
-         "Pincer"). -->
-    <geom class="pd_static" name="base_collar" type="cylinder" pos="0 0 0.02" size="0.12 0.02"/>
+    <geom class="pd_fence" name="wall_back" type="box" pos="-0.39 0 0.1" size="0.01 0.40 0.1"/>
+    <geom class="pd_fence" name="wall_front" type="box" pos="0.46 0 0.1" size="0.01 0.40 0.1"/>
+    <geom class="pd_fence" name="wall_left" type="box" pos="0.03 0.39 0.1" size="0.43 0.01 0.1"/>
+    <geom class="pd_fence" name="wall_right" type="box" pos="0.03 -0.39 0.1" size="0.43 0.01 0.1"/>
+    <!-- Collar round the robot's base, radius 0.16 m, 0.04 m high (the block's height; part of
+         the fence, so the pincer and the drawer's frame pass over it): a block pushed toward the
+         base stops with its centre >= 0.18 m out. At 0.12 m (the block >= 0.14 m out) the
+         pincer reached a block there only with the elbow nearly folded and the pincer turned
+         across, and reset-free runs left it there for good (J3, K1, L1, O3, U1:
+         docs/training.md "Pincer"). A larger collar would close the block's way round the
+         front end of the drawer's left wall (0.23 m from the base) into its mouth. -->
+    <geom class="pd_fence" name="base_collar" type="cylinder" pos="0 0 0.02" size="0.16 0.02"/>
     <!-- Corner cuts: inner face at distance d from the base along the diagonal (d + 0.01 to the
          box centre), long enough to meet both walls. -->
-    <geom class="pd_static" name="wall_corner_back_left" type="box" pos="-0.2546 0.2546 0.1"
+    <geom class="pd_fence" name="wall_corner_back_left" type="box" pos="-0.2546 0.2546 0.1"
           euler="0 0 -0.785398" size="0.01 0.2 0.1"/>
-    <geom class="pd_static" name="wall_corner_back_right" type="box" pos="-0.2546 -0.2546 0.1"
+    <geom class="pd_fence" name="wall_corner_back_right" type="box" pos="-0.2546 -0.2546 0.1"
           euler="0 0 0.785398" size="0.01 0.2 0.1"/>
-    <geom class="pd_static" name="wall_corner_front_left" type="box" pos="0.2899 0.2899 0.1"
+    <geom class="pd_fence" name="wall_corner_front_left" type="box" pos="0.2899 0.2899 0.1"
           euler="0 0 0.785398" size="0.01 0.2 0.1"/>
     <!-- Filler between the front-left cut, the front wall and the drawer's back (>= 7 mm behind
          it): closes the pocket there, 0.40-0.45 m out. -->
-    <geom class="pd_static" name="wall_behind_drawer" type="box" pos="0.4175 0.09 0.1"
+    <geom class="pd_fence" name="wall_behind_drawer" type="box" pos="0.4175 0.09 0.1"
           size="0.0325 0.09 0.1"/>
-    <geom class="pd_static" name="wall_corner_front_right" type="box" pos="0.2758 -0.2758 0.1"
+    <geom class="pd_fence" name="wall_corner_front_right" type="box" pos="0.2758 -0.2758 0.1"
           euler="0 0 -0.785398" size="0.01 0.22 0.1"/>
     <site name="arena_site" type="box" pos="0 0 0.06" size="0.45 0.45 0.06" rgba="0 1 0 0.1" group="4"/>
 
@@ -96,18 +114,18 @@
            round the left wall's front end >= 0.14 rad), with the drawer's far corner 0.013 m
            inside the front wall. -->
     <body name="drawer_housing" pos="0.33 -0.06 0" euler="0 0 0.5">
-      <geom class="pd_static" name="drawer_rail_left" type="box" pos="0.01 0.09 0.025"
+      <geom class="pd_fence" name="drawer_rail_left" type="box" pos="0.01 0.09 0.025"
             size="0.06 0.005 0.025"/>
-      <geom class="pd_static" name="drawer_rail_right" type="box" pos="0.01 -0.09 0.025"
+      <geom class="pd_fence" name="drawer_rail_right" type="box" pos="0.01 -0.09 0.025"
             size="0.06 0.005 0.025"/>
       <body name="drawer" pos="0 0 0">
         <joint name="drawer_slide" type="slide" axis="-1 0 0" limited="true" range="0 0.14"
                damping="2" frictionloss="0.2" armature="0.01"/>
-        <geom class="pd_drawer" name="drawer_back" pos="0.065 0 0.026" size="0.005 0.08 0.025"
+        <geom class="pd_drawer_frame" name="drawer_back" pos="0.065 0 0.026" size="0.005 0.08 0.025"
               mass="0.1"/>
-        <geom class="pd_drawer" name="drawer_side_left" pos="0 0.08 0.026" size="0.07 0.005 0.025"
+        <geom class="pd_drawer_frame" name="drawer_side_left" pos="0 0.08 0.026" size="0.07 0.005 0.025"
               mass="0.08"/>
-        <geom class="pd_drawer" name="drawer_side_right" pos="0 -0.08 0.026" size="0.07 0.005 0.025"
+        <geom class="pd_drawer_frame" name="drawer_side_right" pos="0 -0.08 0.026" size="0.07 0.005 0.025"
               mass="0.08"/>
         <geom class="pd_drawer" name="drawer_handle_post" pos="-0.085 -0.08 0.03"
               size="0.015 0.004 0.02" mass="0.005"/>

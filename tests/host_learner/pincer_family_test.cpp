@@ -238,14 +238,16 @@ TEST_F(PincerFamilyTest, ActionStepsTheArmJointsAndSetsTheOpening) {
   EXPECT_NEAR(r.hand_q_target[0], 0.0 + 0.5 * 0.04, 1e-12);
   EXPECT_NEAR(r.hand_q_target[1], 1.0 - 0.5 * 0.06, 1e-12);
   EXPECT_NEAR(r.hand_q_target[2], -0.5 + 0.1, 1e-12);  // a[3] clipped to 1
-  // The opening is absolute (-1 closed .. +1 open over [0, 0.8] rad) but at most 0.2 rad from
-  // the measured 0.3 rad: +1 (0.8) reaches 0.5, 0 (0.4) is taken as it is, -1 (0) reaches 0.1.
+  // The opening is absolute (-1 closed .. 0 open over [0, 0.8] rad, open from 0 to +1) but at
+  // most 0.2 rad from the measured 0.3 rad: +1 and 0 (0.8) reach 0.5, -0.5 (0.4) and -0.75
+  // (0.2) are taken as they are, -1 (0) reaches 0.1.
   EXPECT_NEAR(r.hand_q_target[3], 0.5, 1e-12);
   const auto opening = [&](float a0) {
     return family_->action(task("grasp"), obs, std::vector<float>{a0, 0, 0, 0}, 0).hand_q_target[3];
   };
-  EXPECT_NEAR(opening(0.0F), 0.4, 1e-12);
-  EXPECT_NEAR(opening(-0.5F), 0.2, 1e-12);
+  EXPECT_NEAR(opening(0.0F), 0.5, 1e-12);
+  EXPECT_NEAR(opening(-0.5F), 0.4, 1e-12);
+  EXPECT_NEAR(opening(-0.75F), 0.2, 1e-12);
   EXPECT_NEAR(opening(-1.0F), 0.1, 1e-12);
   // The end-effector target is the measured pose (no joint follows it).
   EXPECT_EQ(r.ee_pos_target[0], 0.3);
@@ -286,7 +288,7 @@ TEST_F(PincerFamilyTest, ArmTargetsStayInsideTheRobotsSoftRanges) {
 }
 
 // Every task's reward costs action.edge_weight (1) per arm joint at the edge of its range
-// (shoulder +-12.3, elbow +-2.45, wrist +-1.9), falling to 0 edge_band_rad (0.15) inside.
+// (shoulder +-12.3, elbow +-2.8, wrist +-1.9), falling to 0 edge_band_rad (0.15) inside.
 TEST_F(PincerFamilyTest, EveryTaskPaysForArmJointsAtTheEdgeOfTheirRanges) {
   TaskState mid = at({0.1, 0.2}, {0.3, 0.1}, 0.3, 0.0);
   mid.hand_q_rad = {0.3, 0.0, 1.2, 0.0};
@@ -298,7 +300,7 @@ TEST_F(PincerFamilyTest, EveryTaskPaysForArmJointsAtTheEdgeOfTheirRanges) {
     s.hand_q_rad[3] = 1.9 - 0.075;  // half way into the band
     EXPECT_NEAR(family_->reward(task(name), s), r - 0.5, 1e-12) << name;
     s.hand_q_rad[3] = 1.95;          // beyond the edge: no more than at it
-    s.hand_q_rad[2] = -2.45;         // and the elbow folded to its edge
+    s.hand_q_rad[2] = -2.8;          // and the elbow folded to its edge
     s.hand_q_rad[1] = -12.3 + 0.15;  // the shoulder just outside the band
     EXPECT_NEAR(family_->reward(task(name), s), r - 2.0, 1e-12) << name;
   }
@@ -315,11 +317,12 @@ TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
   family_->features(s, f);
   EXPECT_FLOAT_EQ(f[0], 0.1F);
   EXPECT_FLOAT_EQ(f[10], 0.3F);
-  EXPECT_FLOAT_EQ(f[12], 0.1F);   // object minus hand y
-  EXPECT_FLOAT_EQ(f[14], 0.05F);  // drawer opening
+  // Offsets in decimetres (observation.offset_scale_per_m 10).
+  EXPECT_FLOAT_EQ(f[12], 1.0F);  // object minus hand y
+  EXPECT_FLOAT_EQ(f[14], 0.5F);  // drawer opening
   const auto handle = drawer_xy(-0.12, -0.08, 0.05);
-  EXPECT_FLOAT_EQ(f[15], static_cast<float>(handle[0] - 0.0));  // handle minus hand
-  EXPECT_FLOAT_EQ(f[16], static_cast<float>(handle[1] - 0.1));
+  EXPECT_FLOAT_EQ(f[15], static_cast<float>(10 * (handle[0] - 0.0)));  // handle minus hand
+  EXPECT_FLOAT_EQ(f[16], static_cast<float>(10 * (handle[1] - 0.1)));
   EXPECT_FLOAT_EQ(f[17], std::sin(0.1F));  // the shoulder as sin, cos; elbow, wrist
   EXPECT_FLOAT_EQ(f[18], std::cos(0.1F));
   EXPECT_FLOAT_EQ(f[19], 1.2F);
@@ -332,14 +335,14 @@ TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
   // In the pincer's frame (ahead = world +y, left = world -x): the block minus the grasp point
   // 1.5 cm ahead of the site, (0.1, 0.2) - (0.0, 0.115); the block's yaw 0 is -pi/2 from the
   // pincer's; the handle minus the hand; the closed interior (0.33, -0.06) minus the block.
-  EXPECT_NEAR(f[25], 0.085F, 1e-6);
-  EXPECT_NEAR(f[26], -0.1F, 1e-6);
+  EXPECT_NEAR(f[25], 0.85F, 1e-5);
+  EXPECT_NEAR(f[26], -1.0F, 1e-5);
   EXPECT_NEAR(f[27], -1.0F, 1e-6);
   EXPECT_NEAR(f[28], 0.0F, 1e-6);
-  EXPECT_NEAR(f[29], static_cast<float>(handle[1] - 0.1), 1e-6);
-  EXPECT_NEAR(f[30], static_cast<float>(-handle[0]), 1e-6);
-  EXPECT_NEAR(f[31], -0.26F, 1e-6);
-  EXPECT_NEAR(f[32], -0.23F, 1e-6);
+  EXPECT_NEAR(f[29], static_cast<float>(10 * (handle[1] - 0.1)), 1e-5);
+  EXPECT_NEAR(f[30], static_cast<float>(-10 * handle[0]), 1e-5);
+  EXPECT_NEAR(f[31], -2.6F, 1e-5);
+  EXPECT_NEAR(f[32], -2.3F, 1e-5);
   // A state with the opening only (as from a CSV row) has no arm joints to observe.
   s.hand_q_rad = {0.3};
   EXPECT_THROW(family_->features(s, f), FamilyError);

@@ -52,6 +52,7 @@ constexpr int kPhaseSteps = 100;  // config/robots/pincer.yaml rates.task_phase_
 // Action scales of host_learner/config/families/pincer.yaml (action.*): the script turns a wanted
 // opening (absolute, 0..0.8 rad) or joint change into the family's normalized action with them.
 constexpr double kOpeningMax_rad = 0.8;
+constexpr double kOpenFromAction = 0.0;  // action -1 closed .. this open
 constexpr std::array<double, 3> kJointStep_rad = {0.04, 0.06, 0.1};  // shoulder, elbow, wrist
 // The script's own pace: the site moves at most this far (and turns this much) per policy step.
 constexpr double kSiteStep_m = 0.01, kYawStep_rad = 0.05;
@@ -140,7 +141,7 @@ class PincerStack {
     for (std::size_t j = 0; j < 3; ++j) {
       scale = std::max(scale, std::abs(q[j] - obs_.q[j]) / kJointStep_rad[j]);
     }
-    std::array<float, 4> a{unit(2.0 * opening / kOpeningMax_rad - 1.0)};
+    std::array<float, 4> a{unit((kOpenFromAction + 1.0) * opening / kOpeningMax_rad - 1.0)};
     for (std::size_t j = 0; j < 3; ++j) {
       a[j + 1] = unit((q[j] - obs_.q[j]) / (scale * kJointStep_rad[j]));
     }
@@ -268,7 +269,7 @@ TEST(PincerCycle, ScriptedHostReachesEverySuccessInOrderWithinAPhaseEach) {
   const std::vector<Leg> fill_closed_drawer = {
       {fixed(0.20, 0.10, 0.7, kClosed), 0, true},
       {[&](const host::TaskState& s) {
-         const auto xy = drawer_xy(-0.16, 0.10, s.drawer_open_m);
+         const auto xy = drawer_xy(-0.11, 0.10, s.drawer_open_m);
          return std::array<double, 4>{xy[0], xy[1], 1.0, kClosed};
        },
        0, true},
@@ -365,36 +366,31 @@ TEST(PincerSafety, SaturatedRandomActionsNeverFault) {
 }
 
 // The fault of the training run, made on purpose: the pincer closed (target clamped to the soft
-// minimum 0.02 rad) and pushed sideways, its left finger's outer face against the drawer's left
-// side wall, so the contact drives the opening onto its 0 rad stop (= the YAML hard minimum) for
-// 40 policy steps. Before the stops were made stiff (models/pincer/robot.xml) this read below 0:
-// position_hard_limit FAULT on joint 'pincer'.
-TEST(PincerSafety, FingerPressedClosedAgainstTheDrawerStaysInsideItsStop) {
+// minimum 0.02 rad) and pushed sideways, its right finger's outer face against the drawer's knob
+// (the knob's +v face at v = -0.06 m; the drawer slides along u only, so it does not give), so
+// the contact drives the opening onto its 0 rad stop (= the YAML hard minimum) for 40 policy
+// steps. Before the stops were made stiff (models/pincer/robot.xml) a finger pressed so against
+// the drawer's side wall read below 0: position_hard_limit FAULT on joint 'pincer'. The wall is
+// part of the fence now, which the pincer passes over (models/scenes/pincer_drawer.xml); the knob
+// is the stiffest contact left to it.
+TEST(PincerSafety, FingerPressedClosedAgainstTheKnobStaysInsideItsStop) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
   PincerStack stack;
   stack.start();
-  const int fill = stack.family().task_index("fill_drawer");
+  const int pull = stack.family().task_index("pull_open");
   try {
-    // Round the left wall into the closed drawer's interior along its axis, closed.
-    struct Waypoint {
-      std::array<double, 2> xy;
-      double yaw;
-    };
-    for (const Waypoint& wp : std::vector<Waypoint>{{{0.20, 0.10}, 0.7},
-                                                    {drawer_xy(-0.12, 0.12, 0.0), 0.8},
-                                                    {drawer_xy(-0.13, 0.0, 0.0), kDrawerYaw},
-                                                    {drawer_xy(-0.03, 0.0, 0.0), kDrawerYaw}}) {
-      for (int k = 0; k < 40 && stack.distance_to(wp.xy) > 0.004; ++k) {
-        stack.step(fill, stack.toward(wp.xy, wp.yaw, 0.0));
+    // Closed, pointing along the drawer's axis (+u), the site beside the knob at its u.
+    for (const auto& xy : {std::array<double, 2>{0.20, 0.0}, drawer_xy(-0.12, -0.02, 0.0)}) {
+      for (int k = 0; k < 40 && stack.distance_to(xy) > 0.004; ++k) {
+        stack.step(pull, stack.toward(xy, kDrawerYaw, 0.0));
       }
     }
-    // Press the left finger against the left side wall (inner face at v = 0.075 m): full pace
-    // to the left of the pincer, which points along the drawer's axis (+u): along +v.
+    // Press the right finger against the knob: full pace to the right of the pincer (-v).
     for (int k = 0; k < 40; ++k) {
       const auto& s = stack.state();
-      const std::array<double, 2> left = {s.hand_pos_m[0] - 0.05 * std::sin(kDrawerYaw),
-                                          s.hand_pos_m[1] + 0.05 * std::cos(kDrawerYaw)};
-      stack.step(fill, stack.toward(left, kDrawerYaw, 0.0));
+      const std::array<double, 2> right = {s.hand_pos_m[0] + 0.05 * std::sin(kDrawerYaw),
+                                           s.hand_pos_m[1] - 0.05 * std::cos(kDrawerYaw)};
+      stack.step(pull, stack.toward(right, kDrawerYaw, 0.0));
     }
   } catch (const host::RobotError& e) {
     ADD_FAILURE() << "at step " << stack.steps() << ": " << e.what();
@@ -406,7 +402,7 @@ TEST(PincerSafety, FingerPressedClosedAgainstTheDrawerStaysInsideItsStop) {
   const auto& s = stack.state();
   const double c = std::cos(kDrawerYaw), sn = std::sin(kDrawerYaw);
   std::cout << "pincer opening nearest to its stop: " << stack.monitor().nearest_limit_of(3)
-            << " rad; site v in the drawer "
+            << " rad; site v in the drawer (the knob's face at -0.06) "
             << -sn * (s.hand_pos_m[0] - kDrawerClosed[0]) + c * (s.hand_pos_m[1] - kDrawerClosed[1])
             << " m\n";
 }

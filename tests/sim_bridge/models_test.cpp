@@ -437,6 +437,66 @@ INSTANTIATE_TEST_SUITE_P(
         SceneCase{"pincer_drawer", "models/scenes/pincer_drawer.xml", "config/robots/pincer.yaml"}),
     [](const auto& test_info) { return test_info.param.name; });
 
+// The pincer scene's fence (walls, corner cuts, base collar, drawer rails) and the drawer's frame
+// stop the block but not the pincer, which works in a layer above them; the knob and its post stay
+// solid for both (models/scenes/pincer_drawer.xml: with a solid fence, training lost thousands of
+// steps with a finger pressed on a wall, every action moving nothing). And the block, once
+// placed inside a wall, is pushed out of it by the next step's contact.
+TEST(PincerDrawerScene, TheFenceAndTheDrawerFrameStopTheBlockButNotThePincer) {
+  mtrf::test::MujocoHandlerGuard guard;
+  const ModelPtr model = mtrf::test::load_mjcf(source_path("models/scenes/pincer_drawer.xml"));
+  const mjModel& m = *model;
+  ASSERT_EQ(m.npair, 0) << "explicit contact pairs would bypass the bitmasks";
+  const auto geom = [&](const char* name) {
+    const int id = mj_name2id(&m, mjOBJ_GEOM, name);
+    EXPECT_GE(id, 0) << name;
+    return id;
+  };
+  const int block = mj_name2id(&m, mjOBJ_BODY, "object");
+  const int pincer = mj_name2id(&m, mjOBJ_BODY, "pincer_base");
+  ASSERT_GE(block, 0);
+  ASSERT_GE(pincer, 0);
+  std::vector<int> block_geoms, pincer_geoms;
+  for (int g = 0; g < m.ngeom; ++g) {
+    if (m.geom_bodyid[g] == block) block_geoms.push_back(g);
+    if (mtrf::test::is_in_subtree(m, pincer, m.geom_bodyid[g])) pincer_geoms.push_back(g);
+  }
+  ASSERT_FALSE(block_geoms.empty());
+  ASSERT_GE(pincer_geoms.size(), 7u);  // base, three links, crossbar, two fingers
+  const auto touches = [&](const std::vector<int>& geoms, int other) {
+    return std::any_of(geoms.begin(), geoms.end(), [&](int g) {
+      return mtrf::test::bitmasks_allow_contact(m, g, other);
+    });
+  };
+  for (const char* name :
+       {"wall_back", "wall_front", "wall_left", "wall_right", "base_collar",
+        "wall_corner_back_left", "wall_corner_back_right", "wall_corner_front_left",
+        "wall_corner_front_right", "wall_behind_drawer", "drawer_rail_left", "drawer_rail_right",
+        "drawer_back", "drawer_side_left", "drawer_side_right"}) {
+    const int g = geom(name);
+    EXPECT_TRUE(touches(block_geoms, g)) << name << " must stop the block";
+    EXPECT_FALSE(touches(pincer_geoms, g)) << name << " must let the pincer pass";
+  }
+  for (const char* name : {"drawer_handle", "drawer_handle_post", "table"}) {
+    EXPECT_TRUE(touches(block_geoms, geom(name))) << name;
+  }
+  for (const char* name : {"drawer_handle", "drawer_handle_post"}) {
+    const int g = geom(name);
+    const int left = geom("pincer_finger_left_geom"), right = geom("pincer_finger_right_geom");
+    EXPECT_TRUE(mtrf::test::bitmasks_allow_contact(m, left, g)) << name;
+    EXPECT_TRUE(mtrf::test::bitmasks_allow_contact(m, right, g)) << name;
+  }
+
+  // Physically: the block set 1 cm into the left wall (inner face y = 0.38 m) is pushed back out.
+  const DataPtr data(mj_makeData(model.get()));
+  const int adr = m.jnt_qposadr[m.body_jntadr[block]];
+  data->qpos[adr + 0] = 0.0;
+  data->qpos[adr + 1] = 0.37;  // block half-size 0.02: its face 0.01 m inside the wall
+  mj_forward(model.get(), data.get());
+  for (int k = 0; k < 200; ++k) mj_step(model.get(), data.get());
+  EXPECT_LE(data->qpos[adr + 1], 0.38 - 0.02 + 0.002) << "the block's centre after 0.2 s";
+}
+
 // The harness itself: a MuJoCo error must be reported, not kill the test binary (DESIGN.md §3:
 // the default mju_error handler calls exit()), and a warning must be seen by the checks above.
 TEST(MujocoHarness, AnEngineErrorThrowsInsteadOfExiting) {

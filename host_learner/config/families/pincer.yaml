@@ -13,8 +13,9 @@ arena:
   table_z_m: 0.0
 
 action:
-  # The opening target is absolute: action -1 closed .. +1 open over this range (the joint's
-  # range, config/robots/pincer.yaml), at most max_opening_step_rad from the measured opening.
+  # The opening target is absolute: action -1 closed .. open_from_action open over this range
+  # (the joint's range, config/robots/pincer.yaml), fully open from open_from_action to +1, at
+  # most max_opening_step_rad from the measured opening.
   # It was the measured opening + 0.1 rad x action: from rest a step then closed the pincer by
   # 0.045 rad, and while it moved (1 rad/s in most states of run R2's policy) the next
   # observation showed the previous step's action more than its own (action -1: +0.011 rad;
@@ -25,19 +26,25 @@ action:
   # (PincerSafety.SaturatedRandomActionsNeverFault), at 0.2 they do not.
   opening_range_rad: [0.0, 0.8]
   max_opening_step_rad: 0.2
+  # Half the action's range is "open". With the range linear over [-1, 1], a policy that
+  # approached open held its opening action at +0.83..+0.96 (tanh saturated, M2) and almost never
+  # sampled a close by the block; with the open half, policies keep a spread there and try
+  # closes (W1 near the block: mean opening action -0.31; docs/training.md "Pincer", seventh
+  # round).
+  open_from_action: 0.0
   # The arm is commanded in joint space: each of shoulder, elbow, wrist turns by at most this
   # much per policy step from its measured angle (about 1.5 cm of site motion at full reach for
   # the shoulder and elbow; 0.1 rad of pincer yaw for the wrist).
   max_joint_step_rad: [0.04, 0.06, 0.1]
   # Each arm joint's target stays inside its range (inside the soft ranges of
-  # config/robots/pincer.yaml: +-12.35, +-2.5, +-1.95), and every task's reward costs
+  # config/robots/pincer.yaml: +-12.35, +-2.85, +-1.95), and every task's reward costs
   # edge_weight per joint at the range's edge, falling linearly to 0 edge_band_rad inside it.
   # Without the cost, policies held joints on their stops (the action moving nothing there) for
   # thousands of steps: the wrist on +1.95 in runs J1, J3, K2, the elbow straight in K2
   # (docs/training.md "Pincer", sixth round). With it, O3 still held the wrist on a stop by the
   # base collar for up to 3144 of 5000 steps.
   shoulder_range_rad: [-12.3, 12.3]
-  elbow_range_rad: [-2.45, 2.45]
+  elbow_range_rad: [-2.8, 2.8]
   wrist_range_rad: [-1.9, 1.9]
   edge_band_rad: 0.15
   edge_weight: 1.0
@@ -47,6 +54,12 @@ action:
 # drawer's back), v to its left. It was axis-aligned at (0.30, -0.20): the open drawer's mouth and
 # the released knob then lay past the shoulder's reach, so the cycle could not go on after
 # pull_open; turned 0.5 rad at (0.33, -0.06) every pose of the cycle is inside the joint ranges.
+observation:
+  # Offsets in the features (the block, knob and drawer interior relative to the hand or the
+  # grasp point, the drawer's opening) are scaled by this (10: decimetres), so the centimetres a
+  # grasp needs are tenths at the network's input, as the angles and sines are.
+  offset_scale_per_m: 10.0
+
 drawer:
   closed_xy_m: [0.33, -0.06]           # body `drawer` (mocap body 1) and target_site when closed
   axis_yaw_rad: 0.5                    # +u in the world; opening moves the drawer along -u
@@ -73,6 +86,7 @@ tasks:
                                # policies pointed at the block from afar and came no nearer)
     close_weight: 5.0          # per rad of opening: near, closing below approach_opening pays;
                                # from 3 x close_near_m on, opening below it costs; linear between
+    far_close_weight: 5.0      # per rad of opening below approach_opening, from 3 x close_near_m on
     close_near_m: 0.015        # "near": the block centre within the grasp radius, between the
                                # fingers (at 0.04 m a closed pincer pushed the block ahead of it)
     approach_opening_rad: 0.8  # fully open (home 0.4 rad): near, every bit of closing pays.

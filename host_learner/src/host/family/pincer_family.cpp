@@ -82,6 +82,8 @@ class PincerFamily final : public TaskFamily {
     table_z_m_ = config.number("arena.table_z_m", -2.0, 2.0);
     opening_range_rad_ = config.interval("action.opening_range_rad", 0.0, 2.0);
     max_opening_step_rad_ = config.number("action.max_opening_step_rad", 0.0, 2.0);
+    open_from_action_ = config.number("action.open_from_action", -0.99, 1.0);
+    offset_scale_per_m_ = config.number("observation.offset_scale_per_m", 0.1, 1000.0);
     const std::vector<double> step = config.numbers("action.max_joint_step_rad", 3, 0.0, 0.5);
     std::copy(step.begin(), step.end(), max_joint_step_rad_.begin());
     arm_range_rad_ = {config.interval("action.shoulder_range_rad", -50.0, 50.0),
@@ -103,6 +105,7 @@ class PincerFamily final : public TaskFamily {
     grasp_w_reach_ = config.number(g + "reach_weight", 0.0, 100.0);
     grasp_w_align_ = config.number(g + "align_weight", 0.0, 100.0);
     grasp_w_close_ = config.number(g + "close_weight", 0.0, 100.0);
+    grasp_w_far_close_ = config.number(g + "far_close_weight", 0.0, 100.0);
     grasp_close_near_m_ = config.number(g + "close_near_m", 0.0, 1.0);
     grasp_approach_opening_rad_ = config.number(g + "approach_opening_rad", 0.0, 2.0);
     grasp_offset_m_ = config.number(g + "grasp_offset_m", 0.0, 0.1);
@@ -160,11 +163,15 @@ class PincerFamily final : public TaskFamily {
     put(std::sin(s.wrist_rot_x_rad));
     put(std::cos(s.wrist_rot_x_rad));
     put(s.hand_q_rad[0]);
-    for (int i = 0; i < 3; ++i) put(s.obj_pos_m[i] - s.hand_pos_m[i]);
-    put(s.drawer_open_m);
+    // Offsets (the goals relative to the hand, the drawer's opening) scaled to order 1 (pincer.yaml
+    // observation.offset_scale_per_m): in metres, the centimetres a grasp needs are 0.01 at the
+    // network's input.
+    const double scale = offset_scale_per_m_;
+    for (int i = 0; i < 3; ++i) put(scale * (s.obj_pos_m[i] - s.hand_pos_m[i]));
+    put(scale * s.drawer_open_m);
     const auto handle = handle_xy(s);
-    put(handle[0] - s.hand_pos_m[0]);
-    put(handle[1] - s.hand_pos_m[1]);
+    put(scale * (handle[0] - s.hand_pos_m[0]));
+    put(scale * (handle[1] - s.hand_pos_m[1]));
     // The arm's joints, which the action steps. The shoulder turns almost two turns each way and
     // is seen as sin, cos: a policy that learned a grasp at one winding knows it at the next (run
     // J1's grasp policy, which had learned at shoulder 0.4 rad, did not at 3.4-5.8).
@@ -184,15 +191,17 @@ class PincerFamily final : public TaskFamily {
     // again once fill_drawer had moved it (docs/training.md "Pincer", fifth round).
     const double yaw = s.wrist_rot_x_rad;
     const auto grasp = grasp_xy(s);
-    for (double v : to_pincer(yaw, {s.obj_pos_m[0] - grasp[0], s.obj_pos_m[1] - grasp[1]})) put(v);
+    for (double v : to_pincer(yaw, {s.obj_pos_m[0] - grasp[0], s.obj_pos_m[1] - grasp[1]})) {
+      put(scale * v);
+    }
     put(std::sin(s.obj_rot_rad[2] - yaw));
     put(std::cos(s.obj_rot_rad[2] - yaw));
     for (double v : to_pincer(yaw, {handle[0] - s.hand_pos_m[0], handle[1] - s.hand_pos_m[1]})) {
-      put(v);
+      put(scale * v);
     }
     for (double v : to_pincer(yaw, {interior_closed_xy_[0] - s.obj_pos_m[0],
                                     interior_closed_xy_[1] - s.obj_pos_m[1]})) {
-      put(v);
+      put(scale * v);
     }
   }
 
@@ -308,7 +317,7 @@ class PincerFamily final : public TaskFamily {
         // at 1.6 cm with the edge at 1.5 cm).
         const double closed_by = std::max(0.0, grasp_approach_opening_rad_ - opening);
         const double near = std::clamp(2.0 - d / grasp_close_near_m_, -1.0, 1.0);
-        r += grasp_w_close_ * near * closed_by;
+        r += (near > 0.0 ? grasp_w_close_ : grasp_w_far_close_) * near * closed_by;
         return success(kGrasp, s) ? r + grasp_bonus_ : r;
       }
       case kFillDrawer: {
@@ -351,7 +360,7 @@ class PincerFamily final : public TaskFamily {
   // max_opening_step_rad from the measured opening (pincer.yaml says why of both).
   double opening_target(double measured_rad, double u) const {
     const double lo = opening_range_rad_[0], hi = opening_range_rad_[1];
-    const double wanted_rad = lo + 0.5 * (u + 1.0) * (hi - lo);
+    const double wanted_rad = lo + std::min(1.0, (u + 1.0) / (open_from_action_ + 1.0)) * (hi - lo);
     return std::clamp(wanted_rad, measured_rad - max_opening_step_rad_,
                       measured_rad + max_opening_step_rad_);
   }
@@ -427,14 +436,15 @@ class PincerFamily final : public TaskFamily {
   std::string robot_file_, scene_file_, constants_json_;
   std::array<double, 2> center_m_{};
   double table_z_m_ = 0;
-  double max_opening_step_rad_ = 0;
+  double max_opening_step_rad_ = 0, open_from_action_ = 1.0, offset_scale_per_m_ = 1.0;
   std::array<double, 2> opening_range_rad_{};
   std::array<double, 3> max_joint_step_rad_{};
   std::array<std::array<double, 2>, 3> arm_range_rad_{};  // shoulder, elbow, wrist
   double edge_band_rad_ = 0, edge_weight_ = 0;
   std::array<double, 2> interior_closed_xy_{}, handle_closed_xy_{}, axis_{1, 0};
   std::array<double, 2> interior_half_uv_{};
-  double grasp_w_reach_ = 0, grasp_w_align_ = 0, grasp_w_close_ = 0, grasp_close_near_m_ = 0;
+  double grasp_w_reach_ = 0, grasp_w_align_ = 0, grasp_w_close_ = 0, grasp_w_far_close_ = 0;
+  double grasp_close_near_m_ = 0;
   double grasp_approach_opening_rad_ = 0;
   double grasp_offset_m_ = 0, grasp_radius_m_ = 0;
   double grasp_opening_max_rad_ = 0, grasp_bonus_ = 0;
