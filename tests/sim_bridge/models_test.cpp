@@ -464,9 +464,8 @@ TEST(PincerDrawerScene, TheFenceAndTheDrawerFrameStopTheBlockButNotThePincer) {
   ASSERT_FALSE(block_geoms.empty());
   ASSERT_GE(pincer_geoms.size(), 7u);  // base, three links, crossbar, two fingers
   const auto touches = [&](const std::vector<int>& geoms, int other) {
-    return std::any_of(geoms.begin(), geoms.end(), [&](int g) {
-      return mtrf::test::bitmasks_allow_contact(m, g, other);
-    });
+    return std::any_of(geoms.begin(), geoms.end(),
+                       [&](int g) { return mtrf::test::bitmasks_allow_contact(m, g, other); });
   };
   for (const char* name :
        {"wall_back", "wall_front", "wall_left", "wall_right", "base_collar",
