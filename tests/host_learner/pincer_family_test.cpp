@@ -54,7 +54,7 @@ TEST_F(PincerFamilyTest, ThreeTasksInACycleWithFillDrawerForward) {
             (std::vector<std::string>{"grasp", "fill_drawer", "pull_open"}));
   EXPECT_EQ(family_->forward_task(), task("fill_drawer"));
   for (int t = 0; t < 3; ++t) EXPECT_FALSE(family_->is_perturbation(t));
-  EXPECT_EQ(family_->obs_dim(), 33);
+  EXPECT_EQ(family_->obs_dim(), 18);
   EXPECT_EQ(family_->act_dim(), 4);
   EXPECT_EQ(family_->robot_file(), "config/robots/pincer.yaml");
   EXPECT_EQ(family_->scene_file(), "models/scenes/pincer_drawer.xml");
@@ -130,6 +130,11 @@ TEST_F(PincerFamilyTest, FillDrawerPaysTheBlocksWayRoundTheDrawersFrontNotThroug
   EXPECT_NEAR(fill(drawer_xy(-0.08, 0.03), 0.0), -10.0 * std::hypot(0.08, 0.03), 1e-12);
   // The drawer 5 cm open: the lane and M move with it, the way ends in the closed drawer.
   EXPECT_NEAR(fill(drawer_xy(0.0, 0.1, 0.05), 0.05), -10.0 * (0.1 + 0.1 + 0.15) - 0.5, 1e-12);
+  // Inside the open drawer by its left wall (v 0.053, off the lane but in the interior): straight
+  // to the closed drawer's centre, not out through the mouth and in again.
+  const auto by_the_wall = drawer_xy(0.04, 0.053, 0.08);
+  EXPECT_NEAR(fill(by_the_wall, 0.08),
+              -10.0 * std::hypot(by_the_wall[0] - 0.33, by_the_wall[1] + 0.06) - 0.8, 1e-12);
   // Moving round the front corner pays at every step: M's line, then M, then the lane.
   EXPECT_LT(fill(drawer_xy(0.0, 0.1), 0.0), fill(drawer_xy(-0.09, 0.1), 0.0));
   EXPECT_LT(fill(drawer_xy(-0.11, 0.1), 0.0), fill(drawer_xy(-0.11, 0.02), 0.0));
@@ -313,39 +318,58 @@ TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
   TaskState s = at({0.1, 0.2}, {0.0, 0.1}, 0.3, 0.05);
   s.hand_q_rad = {0.3, 0.1, 1.2, -0.4};
   s.wrist_rot_x_rad = M_PI / 2;  // the pincer points along world +y
-  std::vector<float> f(33);
+  std::vector<float> f(18);
   family_->features(s, f);
-  EXPECT_FLOAT_EQ(f[0], 0.1F);
-  EXPECT_FLOAT_EQ(f[10], 0.3F);
-  // Offsets in decimetres (observation.offset_scale_per_m 10).
-  EXPECT_FLOAT_EQ(f[12], 1.0F);  // object minus hand y
-  EXPECT_FLOAT_EQ(f[14], 0.5F);  // drawer opening
-  const auto handle = drawer_xy(-0.12, -0.08, 0.05);
-  EXPECT_FLOAT_EQ(f[15], static_cast<float>(10 * (handle[0] - 0.0)));  // handle minus hand
-  EXPECT_FLOAT_EQ(f[16], static_cast<float>(10 * (handle[1] - 0.1)));
-  EXPECT_FLOAT_EQ(f[17], std::sin(0.1F));  // the shoulder as sin, cos; elbow, wrist
-  EXPECT_FLOAT_EQ(f[18], std::cos(0.1F));
-  EXPECT_FLOAT_EQ(f[19], 1.2F);
-  EXPECT_FLOAT_EQ(f[20], -0.4F);
-  for (int i = 21; i < 25; ++i) EXPECT_FLOAT_EQ(f[i], 0.0F) << "no velocities in the state";
+  // Lengths in decimetres (observation.offset_scale_per_m 10).
+  EXPECT_FLOAT_EQ(f[0], 10 * static_cast<float>(s.obj_pos_m[2]));  // the block's height
+  EXPECT_NEAR(f[1], 10 * std::hypot(0.1, 0.2), 1e-5);              // its distance from the base
+  EXPECT_FLOAT_EQ(f[2], 0.3F);                                     // opening
+  EXPECT_FLOAT_EQ(f[3], 0.5F);                                     // drawer opening
+  EXPECT_FLOAT_EQ(f[4], 1.2F);                                     // elbow, wrist
+  EXPECT_FLOAT_EQ(f[5], -0.4F);
+  for (int i = 6; i < 10; ++i) EXPECT_FLOAT_EQ(f[i], 0.0F) << "no velocities in the state";
   s.joint_qd_rad_s = {0.5, -0.25, 1.0, 2.0};  // shoulder, elbow, wrist, pincer (observation order)
   family_->features(s, f);
-  EXPECT_FLOAT_EQ(f[21], 0.5F);
-  EXPECT_FLOAT_EQ(f[24], 2.0F);
+  EXPECT_FLOAT_EQ(f[6], 0.5F);
+  EXPECT_FLOAT_EQ(f[9], 2.0F);
   // In the pincer's frame (ahead = world +y, left = world -x): the block minus the grasp point
   // 1.5 cm ahead of the site, (0.1, 0.2) - (0.0, 0.115); the block's yaw 0 is -pi/2 from the
   // pincer's; the handle minus the hand; the closed interior (0.33, -0.06) minus the block.
-  EXPECT_NEAR(f[25], 0.85F, 1e-5);
-  EXPECT_NEAR(f[26], -1.0F, 1e-5);
-  EXPECT_NEAR(f[27], -1.0F, 1e-6);
-  EXPECT_NEAR(f[28], 0.0F, 1e-6);
-  EXPECT_NEAR(f[29], static_cast<float>(10 * (handle[1] - 0.1)), 1e-5);
-  EXPECT_NEAR(f[30], static_cast<float>(-10 * handle[0]), 1e-5);
-  EXPECT_NEAR(f[31], -2.6F, 1e-5);
-  EXPECT_NEAR(f[32], -2.3F, 1e-5);
+  const auto handle = drawer_xy(-0.12, -0.08, 0.05);
+  EXPECT_NEAR(f[10], 0.85F, 1e-5);
+  EXPECT_NEAR(f[11], -1.0F, 1e-5);
+  EXPECT_NEAR(f[12], -1.0F, 1e-6);
+  EXPECT_NEAR(f[13], 0.0F, 1e-6);
+  EXPECT_NEAR(f[14], static_cast<float>(10 * (handle[1] - 0.1)), 1e-5);
+  EXPECT_NEAR(f[15], static_cast<float>(-10 * handle[0]), 1e-5);
+  EXPECT_NEAR(f[16], -2.6F, 1e-5);
+  EXPECT_NEAR(f[17], -2.3F, 1e-5);
   // A state with the opening only (as from a CSV row) has no arm joints to observe.
   s.hand_q_rad = {0.3};
   EXPECT_THROW(family_->features(s, f), FamilyError);
+}
+
+// The features do not change when the whole scene (block, pincer, drawer) turns about the base,
+// nor with the shoulder's winding: a grasp learned at one place is the same wherever the block
+// lies. (The drawer does not turn in the real scene; its features turn with the pincer's yaw.)
+TEST_F(PincerFamilyTest, FeaturesOfTheGraspAreTheSameWhereverTheBlockLiesRoundTheBase) {
+  TaskState s = at({0.25, 0.1}, {0.2, 0.05}, 0.5, 0.0);
+  s.hand_q_rad = {0.5, 0.3, 1.1, -0.6};
+  s.wrist_rot_x_rad = 0.8;
+  s.obj_rot_rad[2] = 0.3;
+  std::vector<float> f(18), g(18);
+  family_->features(s, f);
+  for (const double turn : {0.7, -2.0, 3.0}) {
+    TaskState t = s;
+    const double c = std::cos(turn), sn = std::sin(turn);
+    t.obj_pos_m = {c * 0.25 - sn * 0.1, sn * 0.25 + c * 0.1, s.obj_pos_m[2]};
+    t.hand_pos_m = {c * 0.2 - sn * 0.05, sn * 0.2 + c * 0.05, s.hand_pos_m[2]};
+    t.wrist_rot_x_rad = s.wrist_rot_x_rad + turn;
+    t.obj_rot_rad[2] = s.obj_rot_rad[2] + turn;
+    t.hand_q_rad[1] = s.hand_q_rad[1] + turn + 2 * M_PI;  // the shoulder, wound a turn further
+    family_->features(t, g);
+    for (int i = 0; i < 14; ++i) EXPECT_NEAR(g[i], f[i], 1e-5) << "feature " << i << ", turn " << turn;
+  }
 }
 
 TEST(PincerYaml, ErrorsNameFileKeyAndValue) {

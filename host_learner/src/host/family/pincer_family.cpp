@@ -69,7 +69,7 @@ const std::vector<std::string>& pincer_groups() {
 class PincerFamily final : public TaskFamily {
  public:
   static constexpr int kJoints = 4;  // shoulder, elbow, wrist, pincer
-  static constexpr int kObsDim = 33;
+  static constexpr int kObsDim = 18;
   static constexpr int kActDim = 4;
   static constexpr int kArmBit = 0;
   static constexpr int kPincerBit = 1;
@@ -151,32 +151,29 @@ class PincerFamily final : public TaskFamily {
   void features(const TaskState& s, std::span<float> out) const override {
     if (out.size() != static_cast<std::size_t>(kObsDim) || s.hand_q_rad.size() != 4) {
       throw FamilyError(
-          "family 'pincer': features needs 33 values and a state with 4 joints (opening, "
+          "family 'pincer': features needs 18 values and a state with 4 joints (opening, "
           "shoulder, elbow, wrist)");
     }
+    // Nothing here changes when the whole scene turns about the base: no world position or yaw,
+    // no shoulder angle. Every goal is seen from the pincer (ahead along its axis, to its left),
+    // so a grasp learned at one place is the same features and the same action wherever the
+    // block lies. With world positions and the shoulder angle as well, a policy that had learned
+    // to grasp the block at one place did not reach it 60 degrees round (runs X1, X2:
+    // docs/training.md "Pincer", seventh round).
     std::size_t k = 0;
     auto put = [&](double v) { out[k++] = static_cast<float>(v); };
-    for (double p : s.obj_pos_m) put(p);
-    put(std::sin(s.obj_rot_rad[2]));
-    put(std::cos(s.obj_rot_rad[2]));
-    for (double p : s.hand_pos_m) put(p);
-    put(std::sin(s.wrist_rot_x_rad));
-    put(std::cos(s.wrist_rot_x_rad));
-    put(s.hand_q_rad[0]);
-    // Offsets (the goals relative to the hand, the drawer's opening) scaled to order 1 (pincer.yaml
-    // observation.offset_scale_per_m): in metres, the centimetres a grasp needs are 0.01 at the
-    // network's input.
+    // Offsets (the goals relative to the pincer, the block's distance from the base, the
+    // drawer's opening) scaled to order 1 (pincer.yaml observation.offset_scale_per_m): in metres,
+    // the centimetres a grasp needs are 0.01 at the network's input.
     const double scale = offset_scale_per_m_;
-    for (int i = 0; i < 3; ++i) put(scale * (s.obj_pos_m[i] - s.hand_pos_m[i]));
-    put(scale * s.drawer_open_m);
+    const double yaw = s.wrist_rot_x_rad;
+    const auto grasp = grasp_xy(s);
     const auto handle = handle_xy(s);
-    put(scale * (handle[0] - s.hand_pos_m[0]));
-    put(scale * (handle[1] - s.hand_pos_m[1]));
-    // The arm's joints, which the action steps. The shoulder turns almost two turns each way and
-    // is seen as sin, cos: a policy that learned a grasp at one winding knows it at the next (run
-    // J1's grasp policy, which had learned at shoulder 0.4 rad, did not at 3.4-5.8).
-    put(std::sin(s.hand_q_rad[1]));
-    put(std::cos(s.hand_q_rad[1]));
+    put(scale * s.obj_pos_m[2]);
+    put(scale * std::hypot(s.obj_pos_m[0], s.obj_pos_m[1]));  // the base is the arena's centre
+    put(s.hand_q_rad[0]);
+    put(scale * s.drawer_open_m);
+    // The arm's shape: elbow and wrist (the shoulder only turns the whole).
     for (std::size_t j = 2; j < 4; ++j) put(s.hand_q_rad[j]);
     // The velocities: an action's move takes more than one policy step to finish (the limiter's
     // jerk and acceleration limits, PD tracking), so without them the next state is not a
@@ -185,12 +182,6 @@ class PincerFamily final : public TaskFamily {
     for (std::size_t j = 0; j < 4; ++j) {
       put(j < s.joint_qd_rad_s.size() ? s.joint_qd_rad_s[j] : 0.0);
     }
-    // Each task's goal in the pincer's frame (ahead, left), the frame of the planar action: the
-    // same grasp is then the same features and the same action wherever the block lies. With the
-    // goals in world axes only, runs Q1-Q8 learned the block where it lay and none reached it
-    // again once fill_drawer had moved it (docs/training.md "Pincer", fifth round).
-    const double yaw = s.wrist_rot_x_rad;
-    const auto grasp = grasp_xy(s);
     for (double v : to_pincer(yaw, {s.obj_pos_m[0] - grasp[0], s.obj_pos_m[1] - grasp[1]})) {
       put(scale * v);
     }
@@ -410,7 +401,12 @@ class PincerFamily final : public TaskFamily {
   double block_route_m(const TaskState& s) const {
     const double mouth_u = -interior_half_uv_[0] - fill_mouth_margin_m_;
     const auto [u, v] = block_in_drawer_frame(s);
-    if (std::abs(v) <= fill_lane_half_width_m_ && u >= mouth_u) return block_to_interior_closed(s);
+    // Inside the interior (the drawer open or not) or in the lane, the way in is straight. The
+    // interior is wider than the lane: a block inside it by a side wall was paid, until run Y1,
+    // as if it had to go out through the mouth and in again (15k steps of fill phases there).
+    if (block_in_drawer(s) || (std::abs(v) <= fill_lane_half_width_m_ && u >= mouth_u)) {
+      return block_to_interior_closed(s);
+    }
     const double back_to_mouth_line = std::max(0.0, u - mouth_u);
     const double to_mouth = std::hypot(std::min(u, mouth_u) - mouth_u, v);
     const double mouth_to_closed = std::max(0.0, s.drawer_open_m) - mouth_u;

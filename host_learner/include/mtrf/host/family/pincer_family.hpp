@@ -16,14 +16,15 @@
 // opening, so a CSV state needs only hand_q0; the rewards' edge cost reads the arm joints when
 // present), drawer_open = how far the drawer body has slid from its closed place along the
 // drawer's -u axis (SceneBodies, world frame; pincer.yaml drawer.*).
-// Observation features (kObsDim = 33): object position (3), sin/cos object yaw (2), hand position
-// (3), sin/cos hand yaw (2), opening (1), object minus hand (3), drawer opening (1), drawer handle
-// minus hand in xy (2), sin/cos shoulder (2), elbow, wrist (2), the 4 joint velocities
-// (shoulder, elbow, wrist, pincer; rad/s); then in the pincer's frame (ahead along its axis, to
-// its left): block centre minus grasp point (2), sin/cos of the block's yaw minus the pincer's
-// (2), handle minus hand (2), the closed drawer's interior centre minus the block (2).
+// Observation features (kObsDim = 18), none of which changes when the scene turns about the
+// base: the block's height and its distance from the base, the opening, the drawer's opening,
+// elbow and wrist angles, the 4 joint velocities (shoulder, elbow, wrist, pincer; rad/s); then
+// in the pincer's frame (ahead along its axis, to its left): block centre minus grasp point (2),
+// sin/cos of the block's yaw minus the pincer's (2), handle minus hand (2), the closed drawer's
+// interior centre minus the block (2). Lengths are scaled by observation.offset_scale_per_m.
 // Action (kActDim = 4, each in [-1, 1], clipped to the task's box): pincer opening (absolute,
-// -1 closed .. +1 open, at most action.max_opening_step_rad from the measured opening), then a
+// -1 closed .. action.open_from_action open, open above it, at most action.max_opening_step_rad
+// from the measured opening), then a
 // step of shoulder, elbow and wrist of at most action.max_joint_step_rad each from the measured
 // angles. Every joint is commanded directly (config/robots/pincer.yaml: all of kind hand, n_hand
 // 4); the end-effector target is the measured pose.
