@@ -368,7 +368,8 @@ TEST_F(PincerFamilyTest, FeaturesOfTheGraspAreTheSameWhereverTheBlockLiesRoundTh
     t.obj_rot_rad[2] = s.obj_rot_rad[2] + turn;
     t.hand_q_rad[1] = s.hand_q_rad[1] + turn + 2 * M_PI;  // the shoulder, wound a turn further
     family_->features(t, g);
-    for (int i = 0; i < 14; ++i) EXPECT_NEAR(g[i], f[i], 1e-5) << "feature " << i << ", turn " << turn;
+    for (int i = 0; i < 14; ++i)
+      EXPECT_NEAR(g[i], f[i], 1e-5) << "feature " << i << ", turn " << turn;
   }
 }
 

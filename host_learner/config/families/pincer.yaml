@@ -86,7 +86,9 @@ tasks:
                                # policies pointed at the block from afar and came no nearer)
     close_weight: 5.0          # per rad of opening: near, closing below approach_opening pays;
                                # from 3 x close_near_m on, opening below it costs; linear between
-    far_close_weight: 5.0      # per rad of opening below approach_opening, from 3 x close_near_m on
+    far_close_weight: 5.0      # per rad of opening below approach_opening, from 3 x close_near_m on.
+                               # At 0 (runs Q, T, U, V) policies approached half closed and
+                               # pushed the block away (docs/training.md "Pincer", seventh round)
     close_near_m: 0.015        # "near": the block centre within the grasp radius, between the
                                # fingers (at 0.04 m a closed pincer pushed the block ahead of it)
     approach_opening_rad: 0.8  # fully open (home 0.4 rad): near, every bit of closing pays.
