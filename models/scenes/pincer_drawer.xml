@@ -16,10 +16,10 @@
     16 the fence (walls, corner cuts, the base collar, the drawer's rails) and the drawer's
        frame (back and sides): touched by the block only. The pincer works in a layer above the
        fence (our abstraction: the paper does not describe its pincer's contacts): it moves the
-       block and pulls the knob, and the block moves the drawer's frame. With the fence solid for the pincer too,
-       reset-free runs lost thousands of steps with a finger pressed on a wall, a corner cut or
-       the drawer's outside, every action moving nothing (docs/training.md "Pincer", seventh
-       round).
+       block and pulls the knob, and the block moves the drawer's frame. With the fence solid
+       for the pincer too, reset-free runs lost thousands of steps with a finger pressed on a
+       wall, a corner cut or the drawer's outside, every action moving nothing
+       (docs/training.md "Pincer", seventh round).
   The drawer never touches its rails or the table (the slide joint carries it).
 -->
 <mujoco model="pincer_drawer">
