@@ -182,18 +182,16 @@ class PincerFamily final : public TaskFamily {
     for (std::size_t j = 0; j < 4; ++j) {
       put(j < s.joint_qd_rad_s.size() ? s.joint_qd_rad_s[j] : 0.0);
     }
-    for (double v : to_pincer(yaw, {s.obj_pos_m[0] - grasp[0], s.obj_pos_m[1] - grasp[1]})) {
-      put(scale * v);
-    }
+    // The offset from `from` to `to` in the pincer's frame, scaled.
+    auto put_seen = [&](std::array<double, 2> from, std::array<double, 2> to) {
+      for (double v : to_pincer(yaw, {to[0] - from[0], to[1] - from[1]})) put(scale * v);
+    };
+    const std::array<double, 2> block = {s.obj_pos_m[0], s.obj_pos_m[1]};
+    put_seen(grasp, block);
     put(std::sin(s.obj_rot_rad[2] - yaw));
     put(std::cos(s.obj_rot_rad[2] - yaw));
-    for (double v : to_pincer(yaw, {handle[0] - s.hand_pos_m[0], handle[1] - s.hand_pos_m[1]})) {
-      put(scale * v);
-    }
-    for (double v : to_pincer(yaw, {interior_closed_xy_[0] - s.obj_pos_m[0],
-                                    interior_closed_xy_[1] - s.obj_pos_m[1]})) {
-      put(scale * v);
-    }
+    put_seen({s.hand_pos_m[0], s.hand_pos_m[1]}, handle);
+    put_seen(block, interior_closed_xy_);
   }
 
   TaskState state(const observation_t& obs, const SceneBodies& bodies) const override {
@@ -302,8 +300,9 @@ class PincerFamily final : public TaskFamily {
       case kGrasp: {
         const double d = hand_to_block(s);
         double r = -grasp_w_reach_ * d - grasp_w_align_ * std::abs(block_across_axis(s));
-        // Closing below approach_opening_rad pays near the block (d <= close_near_m: in full) and
-        // costs farther from it (d >= 3 close_near_m: in full), linearly between. A policy
+        // Closing below approach_opening_rad pays near the block (d <= close_near_m: in full,
+        // close_weight) and costs farther from it (d >= 3 close_near_m: in full,
+        // far_close_weight), linearly between. A policy
         // hovering 1 mm outside a sharp edge was never paid for closing (training: 15k steps
         // at 1.6 cm with the edge at 1.5 cm).
         const double closed_by = std::max(0.0, grasp_approach_opening_rad_ - opening);
