@@ -105,6 +105,15 @@ class Host {
   double worst_velocity_fraction = 0;
   std::string worst_velocity_joint;
   std::vector<double> peak_velocity_fraction;  // the same per joint (description order)
+  // Readings of these joints (description indices) are left out of the worst values above while
+  // a fault corrupts them on the wire: a reply with a flipped payload bit can pass the rolling
+  // counter and carry a position or torque no joint has (the controller faults on it, and its
+  // STATE reports what it measured). The soak judge excuses the same readings.
+  void excuse_readings_of(const std::vector<int>& joints) {
+    excused_.assign(d_.joints.size(), false);
+    for (int j : joints) excused_.at(static_cast<std::size_t>(j)) = true;
+  }
+  void stop_excusing() { excused_.clear(); }
   // Forgets the worst values above (to judge one stretch of a test).
   void reset_worst() {
     worst_torque_excess_Nm = worst_position_excess_rad = worst_velocity_fraction = 0;
@@ -148,6 +157,7 @@ class Host {
     nearest_limit_rad.resize(d_.joints.size(), HUGE_VAL);
     peak_velocity_fraction.resize(d_.joints.size(), 0.0);
     for (std::size_t j = 0; j < d_.joints.size(); ++j) {
+      if (!excused_.empty() && excused_[j]) continue;
       const auto& l = d_.joints[j].limits;
       const double tau = std::abs(s.tau[j]) - l.torque_Nm - torque_rounding_Nm_[j];
       const double pos = std::max(s.q[j] - l.position_max_rad, l.position_min_rad - s.q[j]);
@@ -177,6 +187,7 @@ class Host {
     }
   }
   const robot::Description& d_;
+  std::vector<bool> excused_;  // per joint, empty = none (see excuse_readings_of)
   std::vector<double> torque_rounding_Nm_;  // reply_torque_rounding_Nm per joint
   msg::Layout layout_;
   lcm::LCM lcm_;

@@ -161,12 +161,19 @@ TEST_F(SimFaults, MocapDropoutMarksTheObjectInvalidThenValidAgain) {
 }
 
 TEST_F(SimFaults, CorruptedRepliesAreRefusedAndTheControllerFaultsOnMissingReplies) {
-  // Every reply on the bus arrives with a flipped bit: the rolling counter and field checks refuse
-  // the frames (protocol §6.3), so replies are missing and the controller faults.
+  // Every reply on the bus arrives with one flipped payload bit. A flip in a joint's rolling
+  // counter gets the frame refused (protocol §6.3), so replies go missing; a flip in a position,
+  // velocity or torque field passes the counter and the hard-limit or spike check faults on it.
+  // Either way the controller faults. The bus's corrupted readings are not limit excesses of the
+  // robot (TearDown), so they are excused until the fault is cleared and the controller is back
+  // in IDLE; the STATEs after that are judged again.
+  host->excuse_readings_of(d.joints_on_bus(d.bus_index("fingers34").value()));
   const int64_t cycles = cycles_to_fault(S::FAULT_FRAME_CORRUPT, "fingers34", 1.0, 0);
   ASSERT_GE(cycles, 0) << ctrl->log();
   EXPECT_LE(cycles, 60);
   recover(S::FAULT_FRAME_CORRUPT, "fingers34");
+  host->stop_excusing();
+  ASSERT_TRUE(run_cycles(200)) << "clean STATEs for TearDown to judge";
 }
 
 TEST_F(SimFaults, RareFrameLossIsRiddenThroughWithoutAFault) {
