@@ -100,6 +100,16 @@ for task in grasp fill_drawer pull_open; do check_png "$work/compare/success_$ta
 written=("$work/compare"/*)
 [ ${#written[@]} -eq 3 ] || fail "--compare wrote ${written[*]}"
 [ ! -e "$fixtures/mtrf_seed0/plots" ] || fail "--compare wrote into a run directory"
+# --training: the same runs' training phases (moving window), although they have eval lines.
+"$plot" --compare "$work/compare_training" --training "$fixtures"/mtrf_seed{0,1} \
+  "$fixtures"/reset_free_sac_seed{0,1} >/dev/null || fail "plot-run --compare --training exited $?"
+for task in grasp fill_drawer pull_open; do
+  check_png "$work/compare_training/training_$task.png" 1000 600
+done
+written=("$work/compare_training"/*)
+[ ${#written[@]} -eq 3 ] || fail "--compare --training wrote ${written[*]}"
+cmp -s "$work/compare/success_grasp.png" "$work/compare_training/training_grasp.png" &&
+  fail "--training drew the evaluation curves"
 
 # 4. Refusals: exit 2 and a message naming the directory.
 mkdir -p "$work/empty"
@@ -109,6 +119,10 @@ if "$plot" --compare "$work/c2" "$work/phases_only" 2>"$work/stderr"; then
   fail "--compare accepted a run without config.json"
 fi
 grep -q "no config.json in '$work/phases_only'" "$work/stderr" || fail "message: $(cat "$work/stderr")"
+if "$plot" --training "$fixtures/mtrf_seed0" 2>"$work/stderr"; then
+  fail "accepted --training without --compare"
+fi
+grep -q "training goes with --compare" "$work/stderr" || fail "message: $(cat "$work/stderr")"
 
 if [ "$failures" -ne 0 ]; then
   echo "plot_run_test: $failures failure(s)" >&2

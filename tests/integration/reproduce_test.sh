@@ -5,7 +5,8 @@
 #   - it exits 0 within the test's timeout;
 #   - results_table.md has a row per method (mtrf, sac, reset_controller, perturbation) with
 #     2 seeds each and 0 resets used in every row;
-#   - the comparison plot of grasp and every method's task-frequency plot are non-empty PNGs;
+#   - the comparison plots of grasp (evaluation and training success) and every method's
+#     task-frequency plot are non-empty PNGs;
 #   - hand_arm.md reports a throughput > 0 and the projection to the paper's budget;
 #   - the performance table has the controller cycle, the action-to-torque latency and the
 #     lockstep throughput rows.
@@ -30,6 +31,7 @@ for method in mtrf sac reset_controller perturbation; do
   [ -s "$png" ] || fail "missing $png"
 done
 [ -s "$out/img/pincer/success_grasp.png" ] || fail "missing the grasp comparison plot"
+[ -s "$out/img/pincer/training_grasp.png" ] || fail "missing the grasp training-success plot"
 [ -s "$out/img/basketball_success.png" ] || fail "missing the basketball success plot"
 grep -Eq "= [0-9]+\.[0-9] steps/s" "$out/hand_arm.md" || fail "no throughput in hand_arm.md"
 grep -q "M steps takes" "$out/hand_arm.md" || fail "no projection in hand_arm.md"
