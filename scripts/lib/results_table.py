@@ -50,6 +50,25 @@ def training_success(lines):
     return {t: statistics.fmean(v[-LAST_PHASES:]) for t, v in per_task.items()}
 
 
+def training_record(lines):
+    """task -> (phases that ended in success, phases, best success fraction over LAST_PHASES
+    consecutive phases of the task or None when it had fewer, env_step at the end of that best
+    window)."""
+    per_task = {}
+    for r in lines:
+        if r.get("type") == "phase":
+            per_task.setdefault(r["task"], []).append((1.0 if r["success"] else 0.0, r["env_step"]))
+    out = {}
+    for task, v in per_task.items():
+        best, at = None, None
+        for end in range(LAST_PHASES, len(v) + 1):
+            rate = statistics.fmean(x for x, _ in v[end - LAST_PHASES:end])
+            if best is None or rate > best:
+                best, at = rate, v[end - 1][1]
+        out[task] = (int(sum(x for x, _ in v)), len(v), best, at)
+    return out
+
+
 def resets_and_steps(lines):
     """(resets used, environment steps, wall seconds of training over every process of the run).
 
@@ -104,6 +123,22 @@ def pincer(runs):
             v = [training_success(lines)[task] for _, lines in items if task in training_success(lines)]
             cells.append(f"{statistics.fmean(v):.2f}" if v else "not practised")
         print(f"| {method} | " + " | ".join(cells) + " |")
+    print(f"\nPer seed, training: phases of the task that ended in success / phases of it, and (in "
+          f"brackets) the best success over {LAST_PHASES} consecutive phases of the task with the "
+          "step it was reached at:\n")
+    print("| method | seed | " + " | ".join(family_tasks) + " |")
+    print("|---|---|" + "---|" * len(family_tasks))
+    for method, items in by_method.items():
+        for config, lines in sorted(items, key=lambda x: x[0]["seed"]):
+            rec = training_record(lines)
+            cells = []
+            for t in family_tasks:
+                if t not in rec:
+                    cells.append("not practised")
+                    continue
+                n, total, best, at = rec[t]
+                cells.append(f"{n}/{total}" + (f" [{best:.2f} at {at}]" if best else ""))
+            print(f"| {method} | {config['seed']} | " + " | ".join(cells) + " |")
     print("\nPer seed (final evaluation successes/trials per task):\n")
     print("| method | seed | " + " | ".join(family_tasks) + " | steps/s |")
     print("|---|---|" + "---|" * len(family_tasks) + "---|")
