@@ -58,6 +58,11 @@ endforeach()
 mtrf_add_gtest(host_tools_tests SOURCES tools_test.cpp LIBS GTest::gmock LABELS unit)
 add_dependencies(host_tools_tests host_learner)
 
+# The robot link's report of the measured state when a run stops in FAULT (issue 9).
+mtrf_add_gtest(host_robot_env_tests SOURCES robot_env_test.cpp
+               LIBS mtrf::host mtrf::robot_description mtrf::robot_bindings GTest::gmock
+               LABELS unit)
+
 # Evaluation (issue 7): the start-state archive and the evaluator's statistics.
 foreach(name state_archive evaluator)
   mtrf_add_gtest(host_${name}_tests SOURCES ${name}_test.cpp LIBS mtrf::host LABELS unit)

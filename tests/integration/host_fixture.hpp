@@ -187,7 +187,7 @@ class Host {
     }
   }
   const robot::Description& d_;
-  std::vector<bool> excused_;  // per joint, empty = none (see excuse_readings_of)
+  std::vector<bool> excused_;               // per joint, empty = none (see excuse_readings_of)
   std::vector<double> torque_rounding_Nm_;  // reply_torque_rounding_Nm per joint
   msg::Layout layout_;
   lcm::LCM lcm_;

@@ -1,10 +1,13 @@
 #include "mtrf/host/robot_env.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "mtrf/msg/channels.hpp"
 #include "mtrf/msg/receive.hpp"
 #include "mtrf/msg/utime.hpp"
+#include "mtrf/robot_description/description.hpp"
 
 namespace mtrf::host {
 namespace {
@@ -19,7 +22,8 @@ const char* mode_name(int8_t mode) {
 
 RobotEnv::RobotEnv(msg::Layout layout, RobotEnvConfig config)
     : layout_(std::move(layout)), config_(std::move(config)), lcm_(config_.lcm_url) {
-  if (!lcm_.good()) throw RobotError(RobotError::Kind::Setup, "cannot open LCM on '" + config_.lcm_url + "'");
+  if (!lcm_.good())
+    throw RobotError(RobotError::Kind::Setup, "cannot open LCM on '" + config_.lcm_url + "'");
   lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelControllerStatus),
                  &RobotEnv::on_status, this);
   auto* obs = lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelObservation),
@@ -73,7 +77,8 @@ void RobotEnv::on_observation(const lcm::ReceiveBuffer* rbuf, const std::string&
     return;
   // A step seen before (consumed, or still waiting to be) is a duplicate datagram: ignored.
   if (session_ != 0 && o.session_id == session_ &&
-      (o.step <= last_step_ || (latest_ && latest_->session_id == session_ && latest_->step == o.step))) {
+      (o.step <= last_step_ ||
+       (latest_ && latest_->session_id == session_ && latest_->step == o.step))) {
     ++link_.observation_duplicates;
     return;
   }
@@ -85,10 +90,12 @@ void RobotEnv::spin_until(Pred pred, const char* waiting_for) {
   const auto until = std::chrono::steady_clock::now() + config_.timeout;
   while (!pred()) {
     if (std::chrono::steady_clock::now() > until) {
-      throw RobotError(RobotError::Kind::Silent, std::string("no ") + waiting_for + " from robot '" + config_.robot_id +
-                       "' within " + std::to_string(config_.timeout.count()) + " ms" +
-                       (status_ ? std::string(" (controller mode ") + mode_name(status_->mode) + ")"
-                                : " (no CTRL_STATUS at all)"));
+      throw RobotError(
+          RobotError::Kind::Silent,
+          std::string("no ") + waiting_for + " from robot '" + config_.robot_id + "' within " +
+              std::to_string(config_.timeout.count()) + " ms" +
+              (status_ ? std::string(" (controller mode ") + mode_name(status_->mode) + ")"
+                       : " (no CTRL_STATUS at all)"));
     }
     lcm_.handleTimeout(20);
   }
@@ -111,8 +118,9 @@ void RobotEnv::start_session(int64_t session_id) {
       },
       "ready controller (IDLE)");
   if (status_->mode == controller_status_t::MODE_FAULT) {
-    throw RobotError(RobotError::Kind::Fault, "controller is in FAULT (fault bits " + std::to_string(status_->fault_bits) +
-                     "): an operator must reset it");
+    throw RobotError(RobotError::Kind::Fault, "controller is in FAULT (fault bits " +
+                                                  std::to_string(status_->fault_bits) +
+                                                  "): an operator must reset it");
   }
   session_ = session_id;
   last_step_ = -1;  // a new session numbers its steps from 0
@@ -152,7 +160,8 @@ const observation_t& RobotEnv::next_observation() {
     ++link_.actions_not_applied;
   last_step_ = current_.step;
   if (current_.mode == controller_status_t::MODE_FAULT) {
-    throw RobotError(RobotError::Kind::Fault, "controller faulted (fault bits " + std::to_string(current_.fault_bits) + ")");
+    throw RobotError(RobotError::Kind::Fault,
+                     "controller faulted (fault bits " + std::to_string(current_.fault_bits) + ")");
   }
   if (current_.mode == controller_status_t::MODE_HOLD) {  // we were late: the same session goes on
     command(command_t::VERB_RESUME);
@@ -172,6 +181,32 @@ void RobotEnv::send_action(const observation_t& obs, action_t action) {
   answer_seq_ = action.seq;
   msg::sign(action, config_.key);
   lcm_.publish(msg::channel(config_.robot_id, msg::kChannelAction), &action);
+}
+
+std::string describe_measured_state(const robot::Description& d, const observation_t& o) {
+  std::string outside, fastest;
+  double worst = -1;
+  for (std::size_t j = 0; j < d.joints.size() && j < o.q.size() && j < o.qd.size(); ++j) {
+    const robot::Limits& l = d.joints[j].limits;
+    if (!(o.q[j] >= l.position_min_rad && o.q[j] <= l.position_max_rad)) {
+      char text[160];
+      std::snprintf(text, sizeof text, "%s%s q %.4f rad (hard range %.4f..%.4f)",
+                    outside.empty() ? "" : ", ", d.joints[j].name.c_str(), o.q[j],
+                    l.position_min_rad, l.position_max_rad);
+      outside += text;
+    }
+    const double fraction = std::abs(o.qd[j]) / l.velocity_rad_s;
+    if (fraction > worst) {
+      worst = fraction;
+      char text[160];
+      std::snprintf(text, sizeof text, "%s |qd| %.3f rad/s (%.2f of its limit)",
+                    d.joints[j].name.c_str(), std::abs(o.qd[j]), fraction);
+      fastest = text;
+    }
+  }
+  return "measured at step " + std::to_string(o.step) +
+         ": outside the hard range: " + (outside.empty() ? "none" : outside) +
+         "; fastest: " + fastest;
 }
 
 }  // namespace mtrf::host

@@ -18,6 +18,10 @@
 #include "mtrf/msg/layout.hpp"
 #include "mtrf/msg/messages.hpp"
 
+namespace mtrf::robot {
+struct Description;
+}  // namespace mtrf::robot
+
 namespace mtrf::host {
 
 // The robot cannot go on: faulted, gone silent, or its session ended. what() says which.
@@ -41,10 +45,10 @@ class RobotError : public std::runtime_error {
 // What the link did to this host's session traffic, as the host can tell (docs/training.md
 // "Lost and duplicated datagrams"). Counted over the RobotEnv's life, across sessions.
 struct LinkCounts {
-  int64_t observations_missed = 0;      // steps of our session never seen (a gap in OBS steps)
-  int64_t observation_duplicates = 0;   // OBS for a step already received (ignored)
-  int64_t actions_not_applied = 0;      // the next OBS shows our answer to the previous one was
-                                        // not applied (lost, or later than the controller waited)
+  int64_t observations_missed = 0;     // steps of our session never seen (a gap in OBS steps)
+  int64_t observation_duplicates = 0;  // OBS for a step already received (ignored)
+  int64_t actions_not_applied = 0;     // the next OBS shows our answer to the previous one was
+                                       // not applied (lost, or later than the controller waited)
 };
 
 struct RobotEnvConfig {
@@ -76,6 +80,8 @@ class RobotEnv {
   // The observation next_observation() returned last (valid once one was returned).
   bool has_observation() const { return last_step_ >= 0; }
   const observation_t& last_observation() const { return current_; }
+  // The newest observation received, of any session (the controller publishes in FAULT too).
+  const std::optional<observation_t>& newest_observation() const { return latest_; }
 
   // Evaluation's restores (sim_restore.hpp): a COMMAND verb for the current session, a
   // SIM_COMMAND (stamped here), and handling LCM until pred() holds (RobotError naming
@@ -119,5 +125,11 @@ class RobotEnv {
   int64_t answered_step_ = -1;  // the observation step our newest action answered (this session)
   int64_t answer_seq_ = -1;     // that action's seq
 };
+
+// One line on the measured state a reset_fault is judged on (rt_controller refuses it while a
+// joint is outside its hard range and, with the end effector outside the workspace, while a
+// joint still moves): the joints of `o` outside their hard range and the fastest joint against
+// its velocity limit. For the message of a run stopped in FAULT.
+std::string describe_measured_state(const robot::Description& d, const observation_t& o);
 
 }  // namespace mtrf::host

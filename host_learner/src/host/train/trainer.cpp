@@ -70,7 +70,7 @@ class Trainer {
   std::unique_ptr<Policies> policies_;
   RunState state_;
   std::unique_ptr<RunMetrics> metrics_;
-  std::unique_ptr<StateArchive> archive_;       // evaluation's start states (state_archive.hpp)
+  std::unique_ptr<StateArchive> archive_;        // evaluation's start states (state_archive.hpp)
   std::unique_ptr<PeriodicEval> periodic_eval_;  // --eval-every (evaluator.hpp)
   std::vector<RobotRun> robots_;
   training_stats_t stats_;
@@ -107,14 +107,14 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
     std::fprintf(stderr, "train: resumed from %s at step %lld\n", latest->c_str(),
                  static_cast<long long>(state_.env_steps));
   }
-  metrics_ = std::make_unique<RunMetrics>(folder_.metrics_path().string(), names,
-                                          o_.success_window, o_.steps, state_.env_steps);
+  metrics_ = std::make_unique<RunMetrics>(folder_.metrics_path().string(), names, o_.success_window,
+                                          o_.steps, state_.env_steps);
   stats_ = msg::make_training_stats(names);
   archive_ = std::make_unique<StateArchive>(folder_.dir() / "archive");
   if (o_.eval_every > 0) {
-    periodic_eval_ = std::make_unique<PeriodicEval>(*family_, *schedule_, *policies_,
-                                                    robot_.rates.task_phase_steps, folder_.dir(),
-                                                    o_.eval_every, o_.eval_trials, state_.env_steps);
+    periodic_eval_ = std::make_unique<PeriodicEval>(
+        *family_, *schedule_, *policies_, robot_.rates.task_phase_steps, folder_.dir(),
+        o_.eval_every, o_.eval_trials, state_.env_steps);
   }
   // `host_learner eval` rebuilds the policies from the same SAC config.
   if (!o_.sac_config.empty())
@@ -197,18 +197,18 @@ int Trainer::run() {
                  static_cast<long long>(state_.learned_transitions));
     return 0;
   }
-  std::fprintf(stderr, "train: done: %lld steps, %lld resets used, %lld transitions learned, %lld skipped\n",
-               static_cast<long long>(state_.env_steps), static_cast<long long>(state_.resets_used),
-               static_cast<long long>(state_.learned_transitions),
-               static_cast<long long>(state_.skipped_transitions));
+  std::fprintf(
+      stderr, "train: done: %lld steps, %lld resets used, %lld transitions learned, %lld skipped\n",
+      static_cast<long long>(state_.env_steps), static_cast<long long>(state_.resets_used),
+      static_cast<long long>(state_.learned_transitions),
+      static_cast<long long>(state_.skipped_transitions));
   const LinkCounts link = link_counts();
   std::fprintf(stderr,
                "train: link: %lld observations missed, %lld duplicate observations ignored, %lld "
                "actions not applied, %lld HOLDs resumed\n",
                static_cast<long long>(link.observations_missed),
                static_cast<long long>(link.observation_duplicates),
-               static_cast<long long>(link.actions_not_applied),
-               static_cast<long long>(resumes()));
+               static_cast<long long>(link.actions_not_applied), static_cast<long long>(resumes()));
   return 0;
 }
 
@@ -300,11 +300,13 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
           "controller out of FAULT after reset_fault");
       if (stop_requested()) return;  // the run loop stops with the checkpoint above
       if (r.env->status() && r.env->status()->mode == controller_status_t::MODE_FAULT) {
+        const auto& seen = r.env->newest_observation();
         throw RobotError(RobotError::Kind::Fault,
                          "still in FAULT (fault bits " +
                              std::to_string(r.env->status()->fault_bits) + ") after " +
                              std::to_string(attempts) + " reset_fault in " +
-                             std::to_string(o_.reconnect_s.count()) + " s");
+                             std::to_string(o_.reconnect_s.count()) + " s; " +
+                             (seen ? describe_measured_state(robot_, *seen) : "no observation"));
       }
       begin_session(r);
       r.phase_step = 0;  // the interrupted phase starts again: its steps were not all learned
@@ -424,7 +426,8 @@ void Trainer::summarise() {
   if (state_.env_steps == last_summary_step_) return;
   last_summary_step_ = state_.env_steps;
   std::vector<std::int64_t> sizes;
-  for (int s = 0; s < policies_->size(); ++s) sizes.push_back(policies_->learner(s).replay().size());
+  for (int s = 0; s < policies_->size(); ++s)
+    sizes.push_back(policies_->learner(s).replay().size());
   metrics_->summary(state_, sizes, link_counts(), resumes());
 }
 
@@ -463,6 +466,8 @@ void Trainer::checkpoint() {
 
 }  // namespace
 
-int train(const TrainOptions& options) { return Trainer(options).run(); }
+int train(const TrainOptions& options) {
+  return Trainer(options).run();
+}
 
 }  // namespace mtrf::host
