@@ -41,25 +41,27 @@ def final_eval(lines):
     return out
 
 
-def training_success(lines):
-    """task -> success fraction over its last LAST_PHASES phases."""
+def phase_outcomes(lines):
+    """task -> [(1.0 if the phase ended in success else 0.0, env_step)] in run order."""
     per_task = {}
     for r in lines:
         if r.get("type") == "phase":
-            per_task.setdefault(r["task"], []).append(1.0 if r["success"] else 0.0)
-    return {t: statistics.fmean(v[-LAST_PHASES:]) for t, v in per_task.items()}
+            per_task.setdefault(r["task"], []).append((1.0 if r["success"] else 0.0, r["env_step"]))
+    return per_task
+
+
+def training_success(lines):
+    """task -> success fraction over its last LAST_PHASES phases."""
+    return {t: statistics.fmean(x for x, _ in v[-LAST_PHASES:])
+            for t, v in phase_outcomes(lines).items()}
 
 
 def training_record(lines):
     """task -> (phases that ended in success, phases, best success fraction over LAST_PHASES
     consecutive phases of the task or None when it had fewer, env_step at the end of that best
     window)."""
-    per_task = {}
-    for r in lines:
-        if r.get("type") == "phase":
-            per_task.setdefault(r["task"], []).append((1.0 if r["success"] else 0.0, r["env_step"]))
     out = {}
-    for task, v in per_task.items():
+    for task, v in phase_outcomes(lines).items():
         best, at = None, None
         for end in range(LAST_PHASES, len(v) + 1):
             rate = statistics.fmean(x for x, _ in v[end - LAST_PHASES:end])
@@ -160,10 +162,7 @@ def hand(run):
           f"(lockstep, SAC updates included), resets used: {resets}.\n")
     print("| task | phases | training success, last %d phases | final evaluation |" % LAST_PHASES)
     print("|---|---|---|---|")
-    phases = {}
-    for r in lines:
-        if r.get("type") == "phase":
-            phases[r["task"]] = phases.get(r["task"], 0) + 1
+    phases = {t: len(v) for t, v in phase_outcomes(lines).items()}
     ts, ev = training_success(lines), final_eval(lines)
     for task in phases:
         e = f"{ev[task][1]}/{ev[task][2]}" if task in ev else "—"

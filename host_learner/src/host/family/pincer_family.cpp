@@ -302,9 +302,8 @@ class PincerFamily final : public TaskFamily {
         double r = -grasp_w_reach_ * d - grasp_w_align_ * std::abs(block_across_axis(s));
         // Closing below approach_opening_rad pays near the block (d <= close_near_m: in full,
         // close_weight) and costs farther from it (d >= 3 close_near_m: in full,
-        // far_close_weight), linearly between. A policy
-        // hovering 1 mm outside a sharp edge was never paid for closing (training: 15k steps
-        // at 1.6 cm with the edge at 1.5 cm).
+        // far_close_weight), linearly between. A policy hovering 1 mm outside a sharp edge was
+        // never paid for closing (training: 15k steps at 1.6 cm with the edge at 1.5 cm).
         const double closed_by = std::max(0.0, grasp_approach_opening_rad_ - opening);
         const double near = std::clamp(2.0 - d / grasp_close_near_m_, -1.0, 1.0);
         r += (near > 0.0 ? grasp_w_close_ : grasp_w_far_close_) * near * closed_by;

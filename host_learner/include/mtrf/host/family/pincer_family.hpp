@@ -25,8 +25,9 @@
 // Action (kActDim = 4, each in [-1, 1], clipped to the task's box): pincer opening (absolute,
 // -1 closed .. action.open_from_action open, open above it, at most action.max_opening_step_rad
 // from the measured opening), then a step of shoulder, elbow and wrist of at most
-// action.max_joint_step_rad each from the measured angles. Every joint is commanded directly (config/robots/pincer.yaml: all of kind hand, n_hand
-// 4); the end-effector target is the measured pose.
+// action.max_joint_step_rad each from the measured angles. Every joint is commanded directly
+// (config/robots/pincer.yaml: all of kind hand, n_hand 4); the end-effector target is the
+// measured pose.
 #include <memory>
 #include <string>
 
