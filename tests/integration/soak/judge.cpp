@@ -283,6 +283,13 @@ Judgement judge(const std::vector<PlannedFault>& plan, const robot::Description&
                               ? " between " + fmt("%.1f", v.reaction_ms_at_least) + " and "
                               : " by ") +
                          fmt("%.1f", v.reaction_ms) + " ms";
+            if (f.kind == "encoder_spike" && before.mode == C::MODE_FAULT && left_fault) {
+              // Spiked while an earlier FAULT re-seeded the spike history every cycle, and reset
+              // while the offset lasted: the onset could not be seen, the jump back at the
+              // spike's end is the first implausible step, so the deadline counts from there.
+              v.judged_within_ms += static_cast<double>(cause_end - t0) / 1000.0;
+              v.observed += " (spiked during an earlier FAULT: judged from the spike's end)";
+            }
             if (Episode* e = episode_of(episodes, hit);
                 e != nullptr && (e->first == hit || (s[e->first].fault_bits & codes) != 0)) {
               e->attributed = true;
