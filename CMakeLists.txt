@@ -3,7 +3,8 @@ project(mtrf VERSION 0.1.0 LANGUAGES C CXX)
 
 # Reset-free multi-task RL stack for a dexterous hand-arm robot. Layout: ../shared/DESIGN.md §2.
 # Dependencies flow one way:
-#   robot_description, lcmtypes, hw, safety  ->  rt_controller, sim_bridge  ;  lcmtypes -> host_learner
+#   robot_description, lcmtypes, hw, safety  ->  rt_controller, sim_bridge  ->  sim_robot  ;
+#   lcmtypes -> host_learner (library)  ;  host_learner (program) -> sim_robot
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -56,6 +57,7 @@ add_subdirectory(hw)
 add_subdirectory(safety)
 add_subdirectory(rt_controller)
 add_subdirectory(sim_bridge)
+add_subdirectory(sim_robot)
 add_subdirectory(host_learner)
 if(MTRF_BUILD_TESTS)
   add_subdirectory(tests)

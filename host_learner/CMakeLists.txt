@@ -72,6 +72,6 @@ target_link_libraries(mtrf_host PRIVATE yaml-cpp CLI11::CLI11)
 
 add_executable(host_learner src/host/main.cpp)
 target_link_libraries(host_learner PRIVATE mtrf::host mtrf::sac mtrf::robot_description mtrf::robot_bindings
-                                           CLI11::CLI11 mtrf::options)
+                                           mtrf::sim_robot CLI11::CLI11 mtrf::options)
 target_compile_definitions(host_learner PRIVATE MTRF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(host_learner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

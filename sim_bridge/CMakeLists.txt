@@ -5,6 +5,7 @@ add_library(mtrf_sim_bridge
   src/faulty_bus.cpp
   src/mocap_bodies.cpp
   src/mocap_emulator.cpp
+  src/plant.cpp
   src/sim_commands.cpp
   src/simulation.cpp
   src/virtual_firmware.cpp)
@@ -12,7 +13,7 @@ add_library(mtrf::sim_bridge ALIAS mtrf_sim_bridge)
 target_include_directories(mtrf_sim_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mtrf_sim_bridge
   PUBLIC mtrf::hw mtrf::robot_description mtrf::lcmtypes mujoco::mujoco
-  PRIVATE yaml-cpp mtrf::options)
+  PRIVATE mtrf::robot_bindings yaml-cpp mtrf::options)
 
 add_executable(sim_bridge src/main.cpp)
 target_link_libraries(sim_bridge PRIVATE mtrf::sim_bridge mtrf::robot_bindings mtrf::lcmtypes CLI11::CLI11 mtrf::options)

@@ -39,7 +39,8 @@ Comms::Comms(const robot::Description& d, ControllerChannels& channels, Kinemati
       kinematics_(&kinematics),
       config_(std::move(config)),
       layout_(robot::to_message_layout(d)),
-      lcm_(std::make_unique<lcm::LCM>(config_.lcm_url)),
+      owned_lcm_(config_.lcm != nullptr ? nullptr : std::make_unique<lcm::LCM>(config_.lcm_url)),
+      lcm_(config_.lcm != nullptr ? config_.lcm : owned_lcm_.get()),
       action_gate_(layout_, config_.key),
       command_gate_(layout_, config_.key),
       workspace_(box_of(d)),
@@ -59,6 +60,7 @@ Comms::Comms(const robot::Description& d, ControllerChannels& channels, Kinemati
   // kMocapQueue bodies; on_mocap keeps only the newest of config_.mocap_body.
   constexpr int kMocapQueue = 8;
   m->setQueueCapacity(kMocapQueue);
+  subscriptions_ = {a, c, m};
   const hw::BudgetReport budget =
       hw::budget(robot::to_hw_layout(d), static_cast<uint32_t>(d.rates.control_hz));
   for (const hw::BusBudget& b : budget.buses) {
@@ -70,6 +72,11 @@ Comms::Comms(const robot::Description& d, ControllerChannels& channels, Kinemati
   joint_state_ = msg::make_joint_state(layout_);
   status_ = msg::make_controller_status(layout_);
   mocap_ = msg::make_mocap(config_.mocap_body);
+}
+
+Comms::~Comms() {
+  if (owned_lcm_ == nullptr)
+    for (lcm::Subscription* s : subscriptions_) lcm_->unsubscribe(s);
 }
 
 template <class Msg>

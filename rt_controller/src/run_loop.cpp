@@ -110,6 +110,7 @@ LoopResult run_lockstep(const robot::Description& d, Controller& controller, Com
     const auto t0 = std::chrono::steady_clock::now();
     controller.step_rt(now, 0);
     ++result.cycles;
+    if (options.step_plant) options.step_plant();
     // The sim answers this cycle's commands; its replies are the next cycle's input.
     for (std::size_t b = 0; b < bus.bus_count(); ++b) {
       const hw::WaitResult w =

@@ -5,13 +5,15 @@
 //   host_learner reward --family valve --task lift --states states.csv
 //   host_learner eval --run-dir runs/r1 --trials 10 --no-auth
 //
-// `train` runs reset-free multi-task training (trainer.hpp) on robots over LCM; `graph` and
+// `train` runs reset-free multi-task training (trainer.hpp) on robots over LCM, or with
+// --stack in-process on robots simulated in this process (sim_robot/); `graph` and
 // `reward` evaluate a family's task graph and rewards on tables of states (tools.hpp); `eval`
 // measures a run's success rate per task from its archived start states (evaluator.hpp).
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -21,6 +23,8 @@
 #include "mtrf/host/task_family.hpp"
 #include "mtrf/host/tools.hpp"
 #include "mtrf/host/trainer.hpp"
+#include "mtrf/robot_description/loader.hpp"
+#include "mtrf/sim_robot/in_process_robot.hpp"
 
 #ifndef MTRF_SOURCE_DIR
 #error "MTRF_SOURCE_DIR must name the source tree (host_learner/CMakeLists.txt sets it)"
@@ -38,6 +42,32 @@ std::vector<std::string> split_commas(const std::string& s) {
     if (!item.empty()) out.push_back(item);
   return out;
 }
+
+// --stack in-process: each robot is simulated in this process (sim_robot/), its telemetry
+// mirrored onto the LCM of --lcm-url for lcm-spy.
+struct InProcess final : mtrf::host::LocalRobot {
+  InProcess(mtrf::robot::Description d, lcm::LCM& env_lcm, mtrf::sim_robot::InProcessConfig c)
+      : robot(std::move(d), env_lcm, std::move(c)) {}
+  mtrf::sim_robot::InProcessRobot robot;
+};
+
+mtrf::host::LocalRobotFactory in_process_robots(const std::string& mirror_url) {
+  return [mirror_url](lcm::LCM& env_lcm, const std::string& robot_id,
+                      const mtrf::host::LocalRobotSpec& spec) {
+    mtrf::sim_robot::InProcessConfig c;
+    c.scene_path = spec.scene_path;
+    c.seed = static_cast<std::uint32_t>(spec.seed);
+    c.mirror_url = mirror_url;
+    mtrf::robot::Description d = mtrf::robot::load_description(spec.robot_path);
+    if (robot_id != d.id) d = mtrf::robot::with_id(std::move(d), robot_id);
+    return std::make_unique<InProcess>(std::move(d), env_lcm, std::move(c));
+  };
+}
+
+const std::map<std::string, bool> kStacks = {{"lcm", false}, {"in-process", true}};
+constexpr const char* kStackHelp =
+    "where the robot is: lcm (a robot, or sim_bridge + rt_controller, over LCM) or in-process "
+    "(the simulated robot in this process; its telemetry still goes out on LCM)";
 
 }  // namespace
 
@@ -68,6 +98,10 @@ int main(int argc, char** argv) {
   t->add_option("--robots", robots, "robot ids, comma separated (default: the family robot's id)");
   t->add_option("--config-dir", o.config_dir, "family YAML folder")->capture_default_str();
   t->add_option("--lcm-url", o.lcm_url, "LCM URL");
+  bool train_in_process = false;
+  t->add_option("--stack", train_in_process, kStackHelp)
+      ->transform(CLI::CheckedTransformer(kStacks))
+      ->default_str("lcm");
   t->add_option("--auth-key", o.key_path, "HMAC key file (mode 0600)");
   t->add_flag("--no-auth", o.no_auth, "send unauthenticated messages (sim only)");
   t->add_option("--initial-random-steps", o.initial_random_steps,
@@ -113,6 +147,10 @@ int main(int argc, char** argv) {
   ev->add_option("--sac-config", eo.sac_config,
                  "SAC config of the run (default: RUN_DIR/sac_config.yaml, else the released values)");
   ev->add_option("--lcm-url", eo.lcm_url, "LCM URL");
+  bool eval_in_process = false;
+  ev->add_option("--stack", eval_in_process, kStackHelp)
+      ->transform(CLI::CheckedTransformer(kStacks))
+      ->default_str("lcm");
   ev->add_option("--auth-key", eo.key_path, "HMAC key file (mode 0600)");
   ev->add_flag("--no-auth", eo.no_auth, "send unauthenticated messages (sim only)");
   mtrf::host::add_graph_command(app, config_dir);
@@ -124,6 +162,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "host_learner eval: choose --auth-key FILE or, for sim, --no-auth\n");
       return 2;
     }
+    if (eval_in_process) eo.local_robot = in_process_robots(eo.lcm_url);
     try {
       return mtrf::host::evaluate_run(eo);
     } catch (const std::exception& ex) {
@@ -137,6 +176,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.robots = split_commas(robots);
+  if (train_in_process) o.local_robot = in_process_robots(o.lcm_url);
   o.reconnect_s = std::chrono::seconds(reconnect_s);
   o.fault_reset_delay = std::chrono::milliseconds(fault_reset_delay_ms);
   try {

@@ -21,7 +21,9 @@ const char* mode_name(int8_t mode) {
 }  // namespace
 
 RobotEnv::RobotEnv(msg::Layout layout, RobotEnvConfig config)
-    : layout_(std::move(layout)), config_(std::move(config)), lcm_(config_.lcm_url) {
+    : layout_(std::move(layout)),
+      config_(std::move(config)),
+      lcm_(config_.local_robot ? std::string("memq://") : config_.lcm_url) {
   if (!lcm_.good())
     throw RobotError(RobotError::Kind::Setup, "cannot open LCM on '" + config_.lcm_url + "'");
   lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelControllerStatus),
@@ -34,6 +36,19 @@ RobotEnv::RobotEnv(msg::Layout layout, RobotEnvConfig config)
   lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelSimState), &RobotEnv::on_sim_state,
                  this)
       ->setQueueCapacity(1);
+  if (config_.local_robot)
+    local_ = config_.local_robot(lcm_, config_.robot_id, config_.local_spec);
+}
+
+// An in-memory LCM delivers only when it is handled: handling it right after the publish hands
+// what we sent to a local robot at once, not at our next wait, so the robot simulates while we
+// compute. Over UDP the datagram is on its way already.
+template <class Msg>
+void RobotEnv::publish(std::string_view name, const Msg& m) {
+  lcm_.publish(msg::channel(config_.robot_id, name), &m);
+  if (local_)
+    while (lcm_.handleTimeout(0) > 0) {
+    }
 }
 
 void RobotEnv::on_sim_state(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
@@ -48,7 +63,7 @@ void RobotEnv::on_sim_state(const lcm::ReceiveBuffer* rbuf, const std::string& /
 void RobotEnv::send_sim_command(sim_command_t c) {
   c.utime = msg::utime_now();
   c.seq = sim_seq_++;
-  lcm_.publish(msg::channel(config_.robot_id, msg::kChannelSimCommand), &c);
+  publish(msg::kChannelSimCommand, c);
 }
 
 void RobotEnv::wait_until(const std::function<bool()>& pred, const char* waiting_for) {
@@ -106,7 +121,7 @@ void RobotEnv::command(int8_t verb) {
   c.utime = msg::utime_now();
   c.seq = command_seq_++;
   msg::sign(c, config_.key);
-  lcm_.publish(msg::channel(config_.robot_id, msg::kChannelCommand), &c);
+  publish(msg::kChannelCommand, c);
 }
 
 void RobotEnv::start_session(int64_t session_id) {
@@ -180,7 +195,7 @@ void RobotEnv::send_action(const observation_t& obs, action_t action) {
   answered_step_ = obs.step;
   answer_seq_ = action.seq;
   msg::sign(action, config_.key);
-  lcm_.publish(msg::channel(config_.robot_id, msg::kChannelAction), &action);
+  publish(msg::kChannelAction, action);
 }
 
 std::string describe_measured_state(const robot::Description& d, const observation_t& o) {

@@ -56,13 +56,17 @@ float SacLearner::q_value(std::span<const float> obs, std::span<const float> act
   return std::min(q1, q2);
 }
 
-int SacLearner::observe(std::span<const float> obs, std::span<const float> action, float reward,
-                        std::span<const float> next_obs, bool done) {
+void SacLearner::store(std::span<const float> obs, std::span<const float> action, float reward,
+                       std::span<const float> next_obs, bool done) {
   replay_.append(obs, action, reward, next_obs, done);
   ++env_steps_;
   const auto& c = agent_.config();
-  if (env_steps_ < c.initial_random_steps || replay_.size() < c.batch_size) return 0;
-  update_debt_ += c.utd_ratio;
+  if (env_steps_ >= c.initial_random_steps && replay_.size() >= c.batch_size)
+    update_debt_ += c.utd_ratio;
+}
+
+int SacLearner::train() {
+  const auto& c = agent_.config();
   int updates = 0;
   while (update_debt_ >= 1.0) {
     replay_.sample(c.batch_size, agent_.rng(), batch_);
@@ -72,6 +76,12 @@ int SacLearner::observe(std::span<const float> obs, std::span<const float> actio
   }
   if (updates > 0) snapshot_.copy_from(agent_.actor());
   return updates;
+}
+
+int SacLearner::observe(std::span<const float> obs, std::span<const float> action, float reward,
+                        std::span<const float> next_obs, bool done) {
+  store(obs, action, reward, next_obs, done);
+  return train();
 }
 
 void SacLearner::save(const std::string& path) {

@@ -106,6 +106,7 @@ struct EvalCommandOptions {
   std::string sac_config;  // "": RUN_DIR/sac_config.yaml if present, else the released values
   std::string lcm_url, key_path;
   bool no_auth = false;
+  LocalRobotFactory local_robot;  // set: the robot is simulated in this process
   int trials = 10;
   std::chrono::milliseconds timeout{10'000};
 };

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -51,11 +52,29 @@ struct LinkCounts {
                                        // not applied (lost, or later than the controller waited)
 };
 
+// A robot that lives in this process (sim_robot::InProcessRobot, made by the host_learner
+// program) and is reached through the RobotEnv's own LCM, opened in memory: to the RobotEnv it
+// is a robot over LCM like any other. The RobotEnv owns it and stops it before its LCM closes.
+class LocalRobot {
+ public:
+  virtual ~LocalRobot() = default;
+};
+// What a local robot simulates: the robot description and the MuJoCo scene (paths to open),
+// and the seed of the simulation (sim_bridge --seed).
+struct LocalRobotSpec {
+  std::string robot_path, scene_path;
+  std::uint64_t seed = 1;
+};
+using LocalRobotFactory = std::function<std::unique_ptr<LocalRobot>(
+    lcm::LCM& env_lcm, const std::string& robot_id, const LocalRobotSpec& spec)>;
+
 struct RobotEnvConfig {
   std::string robot_id = "dhand0";
-  std::string lcm_url;  // "": LCM_DEFAULT_URL or LCM's default
+  std::string lcm_url;  // "": LCM_DEFAULT_URL or LCM's default; ignored with local_robot
   msg::AuthKey key = msg::AuthKey::disabled();
   std::chrono::milliseconds timeout{10'000};  // longest wait for a status or an observation
+  LocalRobotFactory local_robot;  // set: the robot is in this process (LCM "memq://")
+  LocalRobotSpec local_spec;      // what local_robot simulates
 };
 
 class RobotEnv {
@@ -103,6 +122,8 @@ class RobotEnv {
   void on_mocap(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_sim_state(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void command(int8_t verb);
+  template <class Msg>
+  void publish(std::string_view name, const Msg& m);
   template <class Pred>
   void spin_until(Pred pred, const char* waiting_for);
 
@@ -124,6 +145,7 @@ class RobotEnv {
   LinkCounts link_;
   int64_t answered_step_ = -1;  // the observation step our newest action answered (this session)
   int64_t answer_seq_ = -1;     // that action's seq
+  std::unique_ptr<LocalRobot> local_;  // after lcm_: stopped before it closes
 };
 
 // One line on the measured state a reset_fault is judged on (rt_controller refuses it while a

@@ -3,13 +3,15 @@
 // progress line on stderr. Line types:
 //   {"type":"phase", robot, env_step, phase, task, task_id, prev_task, return, success, steps,
 //    aborted, resets_used}                                   one per phase
-//   {"type":"summary", env_step, elapsed_s, steps_per_s, resets_used, reconnects, learned,
+//   {"type":"summary", env_step, elapsed_s, steps_per_s (since the last summary),
+//    step_ms{robot, update, other} (StepTimeSplit), resets_used, reconnects, learned,
 //    skipped, link{observations_missed, observation_duplicates, actions_not_applied, resumes},
 //    tasks,
 //    success_rate{task: rate over the last `window` phases}, task_frequency{task: share of the
 //    phases since the last summary}, buffer{task: transitions}}   every summary_every steps
 //   {"type":"stopped", env_step, reason}                     a robot faulted or went silent
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <fstream>
@@ -33,6 +35,12 @@ struct PhaseRecord {
   bool aborted = false;   // ended early (reset controller)
 };
 
+// Where a policy step's wall time went, mean per step since the previous summary [ms]: waiting
+// for the robot's observation, the gradient updates, and the rest (NaN: no step).
+struct StepTimeSplit {
+  double robot_ms = NAN, update_ms = NAN, other_ms = NAN;
+};
+
 class RunMetrics {
  public:
   RunMetrics(const std::string& path, std::vector<std::string> slot_names, int window,
@@ -41,7 +49,8 @@ class RunMetrics {
   void phase(const PhaseRecord& p, std::int64_t resets_used);
   // `link`: every robot's LinkCounts summed, `resumes`: HOLDs resumed (robot_env.hpp).
   void summary(const RunState& s, const std::vector<std::int64_t>& buffer_sizes,
-               const LinkCounts& link = {}, std::int64_t resumes = 0);
+               const LinkCounts& link = {}, std::int64_t resumes = 0,
+               const StepTimeSplit& split = {});
   void stopped(std::int64_t env_step, const std::string& reason);
   // One line on stderr: steps, steps/s, current task, per-task success over the window, ETA.
   void progress(std::int64_t env_step, int current_slot) const;

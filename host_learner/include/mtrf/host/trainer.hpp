@@ -1,17 +1,21 @@
 #pragma once
-// `host_learner train` (issue 7): reset-free training of a task family on one or more robots
-// over LCM, by one of the four methods (schedule.hpp). Per policy step and robot: act with the
-// running slot's policy, send the action, read the next observation, compute the slot's reward
-// (task reward or RND novelty), and store the transition in that slot's replay buffer — unless
-// the step is not learnable (controller not RUNNING before and after, or the object pose stale:
-// DESIGN.md §6). Every T steps the phase ends: metrics, a training_stats_t, and the schedule
-// picks the next slot from the state reached. No simulator reset is ever used.
+// `host_learner train`: reset-free training of a task family on one or more robots over LCM,
+// by one of the four methods (schedule.hpp). Per policy step and robot: read the next
+// observation, compute the slot's reward (task reward or RND novelty), store the transition in
+// that slot's replay buffer — unless the step is not learnable (controller not RUNNING before
+// and after, or the object pose stale: DESIGN.md §6) — end the phase every T steps (metrics, a
+// training_stats_t, the schedule picks the next slot from the state reached), act with the
+// running slot's policy and send the action; then, while the robot executes it, run the
+// gradient updates the stored transition earned (pipelined: the action comes from the policy
+// as it was before those updates). No simulator reset is ever used.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
+
+#include "mtrf/host/robot_env.hpp"
 
 namespace mtrf::host {
 
@@ -25,6 +29,8 @@ struct TrainOptions {
   std::vector<std::string> robots;  // robot ids (""/empty: the family robot's own id)
   std::string lcm_url, key_path;
   bool no_auth = false;
+  // Set: each robot is simulated in this process (robot_env.hpp); empty: robots over LCM.
+  LocalRobotFactory local_robot;
   std::int64_t steps = 3000;  // policy steps of all robots together
   std::uint64_t seed = 1;
   std::int64_t initial_random_steps = -1;  // per policy; -1: the SAC config's

@@ -29,8 +29,14 @@ class SacLearner {
   // Not real-time: allocates its one-column input.
   float q_value(std::span<const float> obs, std::span<const float> action);
 
-  // Stores the transition, counts one environment step and runs the updates it earns.
-  // Returns the number of gradient updates run.
+  // Stores the transition and counts one environment step; the gradient updates it earns are
+  // owed until train(). Split so a trainer can act (and let the robot move) in between.
+  void store(std::span<const float> obs, std::span<const float> action, float reward,
+             std::span<const float> next_obs, bool done);
+  // Runs the updates owed (each on a fresh minibatch) and refreshes the acting snapshot after
+  // them. Returns the number of gradient updates run.
+  int train();
+  // store() then train(). Returns the number of gradient updates run.
   int observe(std::span<const float> obs, std::span<const float> action, float reward,
               std::span<const float> next_obs, bool done);
 

@@ -64,6 +64,10 @@ int evaluate_run(const EvalCommandOptions& o) {
   env_config.lcm_url = o.lcm_url;
   env_config.timeout = o.timeout;
   env_config.key = o.no_auth ? msg::AuthKey::disabled() : msg::AuthKey::load(o.key_path);
+  env_config.local_robot = o.local_robot;
+  env_config.local_spec = {(fs::path(o.source_dir) / family->robot_file()).string(),
+                           (fs::path(o.source_dir) / family->scene_file()).string(),
+                           config["seed"] ? config["seed"].as<std::uint64_t>() : 1};
   RobotEnv env(robot::to_message_layout(robot), env_config);
   Evaluator evaluator(*family, schedule, learners, robot.rates.task_phase_steps, run);
   std::fprintf(stderr, "eval: %s (%s %s) checkpoint %s, step %lld, robot %s, up to %d trials\n",

@@ -64,7 +64,8 @@ double RunMetrics::success_rate(int slot) const {
 }
 
 void RunMetrics::summary(const RunState& s, const std::vector<std::int64_t>& buffer_sizes,
-                         const LinkCounts& link, std::int64_t resumes) {
+                         const LinkCounts& link, std::int64_t resumes,
+                         const StepTimeSplit& split) {
   const auto now = std::chrono::steady_clock::now();
   const double dt = std::chrono::duration<double>(now - last_summary_time_).count();
   const double rate = dt > 0 ? static_cast<double>(s.env_steps - last_summary_step_) / dt : 0;
@@ -73,7 +74,9 @@ void RunMetrics::summary(const RunState& s, const std::vector<std::int64_t>& buf
   std::ostringstream o;
   o << "{\"type\": \"summary\", \"env_step\": " << s.env_steps << ", \"elapsed_s\": "
     << number(std::chrono::duration<double>(now - start_).count())
-    << ", \"steps_per_s\": " << number(rate) << ", \"resets_used\": " << s.resets_used
+    << ", \"steps_per_s\": " << number(rate) << ", \"step_ms\": {\"robot\": "
+    << number(split.robot_ms) << ", \"update\": " << number(split.update_ms)
+    << ", \"other\": " << number(split.other_ms) << "}, \"resets_used\": " << s.resets_used
     << ", \"reconnects\": " << s.reconnects
     << ", \"learned\": " << s.learned_transitions << ", \"skipped\": " << s.skipped_transitions
     << ", \"link\": {\"observations_missed\": " << link.observations_missed

@@ -33,8 +33,22 @@ struct RobotRun {
   int phase_step = 0;
   double phase_return = 0;
   observation_t obs;
+  bool answered = false;  // r.a was sent in answer to r.obs
   TaskState state;
   std::vector<float> f, f_next, a, a_probe;
+  int owed_slot = -1;     // the slot whose stored transition's updates are still to run
+};
+
+// Where a step's wall time goes (summed between summaries): waiting for the robot's next
+// observation, the gradient updates (SAC and RND), and everything else (features, rewards,
+// selection, acting, metrics, checkpoints, evaluations).
+struct StepTimes {
+  using Clock = std::chrono::steady_clock;
+  double robot_s = 0, update_s = 0, total_s = 0;
+  std::int64_t steps = 0;
+  static double since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  }
 };
 
 bool learnable(const observation_t& o) {
@@ -48,6 +62,8 @@ class Trainer {
 
  private:
   void step(RobotRun& r);
+  void act(RobotRun& r);
+  void train_owed(RobotRun& r);
   void end_phase(RobotRun& r, bool aborted);
   bool should_abort(RobotRun& r);
   void begin_session(RobotRun& r);
@@ -78,6 +94,8 @@ class Trainer {
   std::int64_t last_session_ = 0;
   std::int64_t fault_resets_ = 0;  // --reset-faults: FAULTs reset in this process
   std::chrono::steady_clock::time_point phase_start_ = std::chrono::steady_clock::now();
+  StepTimes times_;
+  StepTimes::Clock::time_point step_end_ = StepTimes::Clock::now();
 };
 
 Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
@@ -131,6 +149,9 @@ int Trainer::run() {
   env_config.lcm_url = o_.lcm_url;
   env_config.timeout = o_.timeout;
   env_config.key = o_.no_auth ? msg::AuthKey::disabled() : msg::AuthKey::load(o_.key_path);
+  env_config.local_robot = o_.local_robot;
+  env_config.local_spec = {(fs::path(o_.source_dir) / family_->robot_file()).string(),
+                           (fs::path(o_.source_dir) / family_->scene_file()).string(), o_.seed};
   for (const std::string& id : o_.robots) {
     RobotRun r;
     r.id = id;
@@ -160,6 +181,7 @@ int Trainer::run() {
                    static_cast<long long>(state_.env_steps),
                    schedule_->slots()[static_cast<std::size_t>(r.slot)].name.c_str());
     }
+    step_end_ = StepTimes::Clock::now();
     while (state_.env_steps < o_.steps && !stop_requested()) {
       for (RobotRun& r : robots_) {
         try {
@@ -220,6 +242,7 @@ void Trainer::begin_session(RobotRun& r) {
   stats_.session_id = session;
   r.env->start_session(session);
   r.obs = r.env->next_observation();
+  r.answered = false;
   r.state = family_->state(r.obs, r.env->bodies());
   family_->features(r.state, r.f);
   std::fprintf(stderr, "train: %s session %lld; the replay buffers hold %lld transitions\n",
@@ -320,20 +343,27 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
   }
 }
 
+// One policy step, pipelined: the robot executes the action sent at the end of the previous
+// step while that step's gradient updates run. In order, fixed (lockstep runs stay
+// deterministic for a seed): the next observation; its features and reward; the transition
+// stored; the phase's end and the next task's selection; the action answering the observation,
+// sent; then the updates the stored transition earned. So the action sent at step t comes from
+// the acting snapshot refreshed after the updates of the transition ending at step t - 1, not
+// of the one ending at t (those run while the action is executed).
 void Trainer::step(RobotRun& r) {
-  const PolicySlot& slot = schedule_->slots()[static_cast<std::size_t>(r.slot)];
-  sac::SacLearner& learner = policies_->learner(r.slot);
-  learner.act(r.f, r.a);
-  r.env->send_action(r.obs, family_->action(slot.action_task, r.obs, r.a, r.phase_step));
+  if (!r.answered) act(r);  // a session's first observation
+  const auto waiting = StepTimes::Clock::now();
   const observation_t next = r.env->next_observation();
+  times_.robot_s += StepTimes::since(waiting);
+  const PolicySlot& slot = schedule_->slots()[static_cast<std::size_t>(r.slot)];
   const TaskState next_state = family_->state(next, r.env->bodies());
   family_->features(next_state, r.f_next);
   Rnd* rnd = policies_->rnd(r.slot);
   const double reward =
       rnd != nullptr ? rnd->novelty(r.f_next) : family_->reward(slot.reward_task, next_state);
   if (learnable(r.obs) && learnable(next)) {
-    learner.observe(r.f, r.a, static_cast<float>(reward), r.f_next, false);
-    if (rnd != nullptr) policies_->train_rnd(r.slot);
+    policies_->learner(r.slot).store(r.f, r.a, static_cast<float>(reward), r.f_next, false);
+    r.owed_slot = r.slot;
     ++state_.learned_transitions;
   } else {
     ++state_.skipped_transitions;
@@ -342,6 +372,7 @@ void Trainer::step(RobotRun& r) {
   r.phase_return += reward;
   ++r.phase_step;
   r.obs = next;
+  r.answered = false;
   r.state = next_state;
   r.f.swap(r.f_next);
   if (r.phase_step >= robot_.rates.task_phase_steps) {
@@ -349,6 +380,32 @@ void Trainer::step(RobotRun& r) {
   } else if (should_abort(r)) {
     end_phase(r, true);
   }
+  act(r);
+  const auto updating = StepTimes::Clock::now();
+  train_owed(r);
+  times_.update_s += StepTimes::since(updating);
+  // A step's time runs from the end of the previous one: checkpoints, summaries and reconnects
+  // between steps count as "other".
+  const auto end = StepTimes::Clock::now();
+  times_.total_s += std::chrono::duration<double>(end - step_end_).count();
+  ++times_.steps;
+  step_end_ = end;
+}
+
+// The running slot's action for r.obs, sent.
+void Trainer::act(RobotRun& r) {
+  const PolicySlot& slot = schedule_->slots()[static_cast<std::size_t>(r.slot)];
+  policies_->learner(r.slot).act(r.f, r.a);
+  r.env->send_action(r.obs, family_->action(slot.action_task, r.obs, r.a, r.phase_step));
+  r.answered = true;
+}
+
+// The updates the last stored transition earned (SAC, and RND's predictor for a novelty slot).
+void Trainer::train_owed(RobotRun& r) {
+  if (r.owed_slot < 0) return;
+  policies_->learner(r.owed_slot).train();
+  if (policies_->rnd(r.owed_slot) != nullptr) policies_->train_rnd(r.owed_slot);
+  r.owed_slot = -1;
 }
 
 // Leave No Trace's early abort: the forward policy stops when the reset policy no longer expects
@@ -428,7 +485,20 @@ void Trainer::summarise() {
   std::vector<std::int64_t> sizes;
   for (int s = 0; s < policies_->size(); ++s)
     sizes.push_back(policies_->learner(s).replay().size());
-  metrics_->summary(state_, sizes, link_counts(), resumes());
+  StepTimeSplit split;
+  if (times_.steps > 0) {
+    const double per_step_ms = 1000.0 / static_cast<double>(times_.steps);
+    split.robot_ms = times_.robot_s * per_step_ms;
+    split.update_ms = times_.update_s * per_step_ms;
+    split.other_ms = (times_.total_s - times_.robot_s - times_.update_s) * per_step_ms;
+  }
+  times_ = StepTimes{};
+  metrics_->summary(state_, sizes, link_counts(), resumes(), split);
+  std::fprintf(stderr,
+               "train: step %lld: per step %.2f ms waiting for the robot, %.2f ms updating, "
+               "%.2f ms the rest\n",
+               static_cast<long long>(state_.env_steps), split.robot_ms, split.update_ms,
+               split.other_ms);
 }
 
 LinkCounts Trainer::link_counts() const {

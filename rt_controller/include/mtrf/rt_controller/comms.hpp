@@ -30,6 +30,9 @@ namespace mtrf::rt {
 
 struct CommsConfig {
   std::string lcm_url;  // "" : LCM's default (LCM_DEFAULT_URL)
+  // When set, this LCM instead of one opened on lcm_url (the in-process robot's in-memory LCM,
+  // sim_robot/); it must outlive the Comms, and only the Comms' thread may handle it.
+  lcm::LCM* lcm = nullptr;
   msg::AuthKey key = msg::AuthKey::disabled();
   int mocap_body = 0;  // mocap_t.body_id of the task object
 };
@@ -39,6 +42,9 @@ class Comms {
   // Throws std::runtime_error when LCM cannot be opened on the URL.
   Comms(const robot::Description& d, ControllerChannels& channels, Kinematics& kinematics,
         CommsConfig config);
+  ~Comms();  // unsubscribes from a CommsConfig::lcm, which may live on
+  Comms(const Comms&) = delete;
+  Comms& operator=(const Comms&) = delete;
 
   // Handles every inbound message already received (does not block). `now_ns`: the controller's
   // monotonic clock (virtual in lockstep), used for ages.
@@ -76,7 +82,9 @@ class Comms {
   Kinematics* kinematics_;
   CommsConfig config_;
   msg::Layout layout_;
-  std::unique_ptr<lcm::LCM> lcm_;
+  std::unique_ptr<lcm::LCM> owned_lcm_;  // unless CommsConfig::lcm
+  lcm::LCM* lcm_;
+  std::vector<lcm::Subscription*> subscriptions_;
   ActionGate action_gate_;
   CommandGate command_gate_;
   safety::WorkspaceBox workspace_;

@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 
 #include "mtrf/robot_description/description.hpp"
 #include "mtrf/rt_controller/comms.hpp"
@@ -30,6 +31,10 @@ struct LoopOptions {
   int reply_timeout_ms = 100;    // lockstep: wait per cycle for the sim's replies
   int action_timeout_ms = 1000;  // lockstep: wait per policy step for the host's action
   int64_t max_cycles = -1;       // stop after this many cycles (-1: until stopped)
+  // Lockstep with the simulated plant in this thread (sim_robot/): run after each cycle's
+  // commands went out and before the wait for the replies, so the replies are there at once.
+  // Empty: the plant is another process (sim_bridge), and the wait is for it.
+  std::function<void()> step_plant;
 };
 
 struct LoopResult {
