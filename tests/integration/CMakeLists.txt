@@ -24,6 +24,13 @@ mtrf_add_process_test(sim_faults_tests sim_faults_test.cpp
 mtrf_add_process_test(lockstep_determinism_tests lockstep_determinism_test.cpp
   LockstepDeterminism.SameSeedAndActionsGiveBitIdenticalJointTrajectories integration 120)
 
+# The in-process simulated robot: bit-identical to the three processes; pipelined training on it
+# is deterministic and its telemetry is on the multicast group.
+mtrf_add_process_test(in_process_robot_tests in_process_robot_test.cpp
+  InProcessRobot.BitIdenticalToTheProcessesDeterministicTrainingTelemetryOnLcm integration 300)
+target_link_libraries(in_process_robot_tests PRIVATE mtrf::host mtrf::sim_robot
+                                                     mtrf::robot_description)
+
 # Training end to end: sim_bridge + rt_controller + host_learner train (issue 7).
 mtrf_add_process_test(training_tests training_test.cpp
   Training.EndToEndRunsResumesAndFollowsTheTaskGraph integration 900)

@@ -1,0 +1,231 @@
+// The in-process simulated robot (sim_robot/) and pipelined training on it.
+//
+// Behaviours:
+// - for the same scene, seed and actions, the in-process robot's joint trajectories are
+//   bit-identical to those of the three-process lockstep stack (sim_bridge + rt_controller +
+//   the host over UDP multicast): observed q and qd compared exactly, step by step, on the
+//   23-joint hand-arm robot with both hand targets and arm (IK) targets moving;
+// - `host_learner train --stack in-process` run twice with the same seed stores identical
+//   transitions and ends with identical weights (pipelined training is deterministic);
+// - while it trains, its STATE, CTRL_STATUS, OBS and TRAINING reach a listener on the UDP
+//   multicast group (what lcm-spy and lcm-log see), and none of its ACTION, COMMAND or
+//   SIM_COMMAND do.
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "host_fixture.hpp"
+#include "mtrf/host/robot_env.hpp"
+#include "mtrf/msg/messages.hpp"
+#include "mtrf/robot_description/loader.hpp"
+#include "mtrf/sim_robot/in_process_robot.hpp"
+#include "process.hpp"
+#include "run_dir.hpp"
+
+namespace mtrf {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const std::string kRoot = MTRF_SOURCE_DIR;
+constexpr int kSteps = 30;
+
+struct Local final : host::LocalRobot {
+  Local(robot::Description d, lcm::LCM& env_lcm, sim_robot::InProcessConfig c)
+      : robot(std::move(d), env_lcm, std::move(c)) {}
+  sim_robot::InProcessRobot robot;
+};
+
+// q and qd of every observation of a session driven by a scripted host: hand joints follow a
+// sinusoid around their observed positions, the end effector a small circle around its own.
+std::vector<std::vector<double>> scripted_run(const robot::Description& d, host::RobotEnv& env) {
+  env.start_session(1);
+  const std::size_t n_hand = d.hand_joints().size();
+  std::vector<std::vector<double>> trajectory;
+  for (int k = 0; k < kSteps; ++k) {
+    const observation_t& obs = env.next_observation();
+    std::vector<double> sample(obs.q.begin(), obs.q.end());
+    sample.insert(sample.end(), obs.qd.begin(), obs.qd.end());
+    trajectory.push_back(sample);
+    action_t a = msg::make_action(robot::to_message_layout(d));
+    const std::vector<int> hand = d.hand_joints();
+    for (std::size_t h = 0; h < n_hand; ++h) {
+      a.hand_q_target[h] = obs.q[static_cast<std::size_t>(hand[h])] +
+                           0.05 * std::sin(0.7 * static_cast<double>(k) + static_cast<double>(h));
+    }
+    std::copy(std::begin(obs.ee_pos), std::end(obs.ee_pos), a.ee_pos_target);
+    a.ee_pos_target[0] += 0.01 * std::cos(0.5 * static_cast<double>(k));
+    a.ee_pos_target[1] += 0.01 * std::sin(0.5 * static_cast<double>(k));
+    std::copy(std::begin(obs.ee_quat), std::end(obs.ee_quat), a.ee_quat_target);
+    env.send_action(obs, a);
+  }
+  return trajectory;
+}
+
+host::RobotEnvConfig env_config(const robot::Description& d) {
+  host::RobotEnvConfig c;
+  c.robot_id = d.id;
+  c.lcm_url = testing::kUrl;
+  c.timeout = 30s;
+  return c;
+}
+
+TEST(InProcessRobot, JointTrajectoriesBitIdenticalToTheThreeProcessLockstepStack) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+  const robot::Description d = robot::load_description(kRoot + "/config/robots/dhand_sawyer.yaml");
+  const std::string scene = kRoot + "/models/scenes/valve.xml";
+
+  std::vector<std::vector<double>> processes;
+  {
+    testing::Process sim({MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene", scene,
+                          "--lockstep", "--seed", "7", "--lcm-url", testing::kUrl},
+                         testing::log_path("inproc_sim"));
+    testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", d.source_path, "--bus", "shm",
+                           "--lockstep", "--no-auth", "--lcm-url", testing::kUrl},
+                          testing::log_path("inproc_ctrl"));
+    host::RobotEnv env(robot::to_message_layout(d), env_config(d));
+    processes = scripted_run(d, env);
+  }
+  host::RobotEnvConfig local = env_config(d);
+  local.local_robot = [](lcm::LCM& env_lcm, const std::string& /*robot_id*/,
+                         const host::LocalRobotSpec& spec) {
+    sim_robot::InProcessConfig c;
+    c.scene_path = spec.scene_path;
+    c.seed = static_cast<std::uint32_t>(spec.seed);
+    c.mirror_url = testing::kUrl;
+    return std::make_unique<Local>(robot::load_description(spec.robot_path), env_lcm, c);
+  };
+  local.local_spec = {d.source_path, scene, 7};
+  host::RobotEnv env(robot::to_message_layout(d), local);
+  const auto in_process = scripted_run(d, env);
+
+  ASSERT_EQ(processes.size(), static_cast<std::size_t>(kSteps));
+  ASSERT_EQ(in_process.size(), processes.size());
+  for (std::size_t k = 0; k < processes.size(); ++k) {
+    for (std::size_t i = 0; i < processes[k].size(); ++i) {
+      ASSERT_EQ(in_process[k][i], processes[k][i])
+          << "step " << k << ", value " << i << " differs";  // exact
+    }
+  }
+  // The robot did move, arm and hand: the comparison is not of two resting trajectories.
+  double arm = 0, hand = 0;
+  for (int j : d.arm_joints()) {
+    const auto i = static_cast<std::size_t>(j);
+    arm = std::max(arm, std::abs(processes.back()[i] - processes[0][i]));
+  }
+  for (int j : d.hand_joints()) {
+    const auto i = static_cast<std::size_t>(j);
+    hand = std::max(hand, std::abs(processes.back()[i] - processes[0][i]));
+  }
+  EXPECT_GT(arm, 0.005);
+  EXPECT_GT(hand, 0.01);
+}
+
+// Counts the messages per channel on the UDP multicast group until stopped.
+class Listener {
+ public:
+  Listener() : lcm_(testing::kUrl) {
+    lcm_.subscribe(".*", &Listener::on_message, this)->setQueueCapacity(10000);
+    thread_ = std::thread([this] {
+      while (!stop_.load()) lcm_.handleTimeout(20);
+    });
+  }
+  ~Listener() { stop(); }
+  void stop() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+  }
+  // After stop().
+  int count(const std::string& channel) const {
+    const auto it = counts_.find(channel);
+    return it == counts_.end() ? 0 : it->second;
+  }
+
+ private:
+  void on_message(const lcm::ReceiveBuffer* /*rbuf*/, const std::string& channel) {
+    ++counts_[channel];
+  }
+  lcm::LCM lcm_;
+  std::map<std::string, int> counts_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+int train_in_process(const fs::path& run, const std::string& log_name) {
+  testing::Process host({MTRF_HOST_LEARNER, "train", "--family", "pincer", "--method", "mtrf",
+                         "--run-dir", run.string(), "--steps", "300", "--seed", "5",
+                         "--initial-random-steps", "50", "--checkpoint-every", "300",
+                         "--summary-every", "100", "--no-auth", "--lcm-url", testing::kUrl,
+                         "--stack", "in-process", "--sac-config",
+                         kRoot + "/tests/integration/fixtures/small_sac.yaml"},
+                        testing::log_path(log_name));
+  const int rc = host.wait_exit(180s);
+  if (rc != 0) ADD_FAILURE() << host.log();
+  return rc;
+}
+
+TEST(InProcessRobot, PipelinedTrainingIsDeterministicAndItsTelemetryIsOnLcm) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+  const fs::path a = testing::fresh_run_dir("inproc_a"), b = testing::fresh_run_dir("inproc_b");
+  Listener listener;
+  ASSERT_EQ(train_in_process(a, "inproc_train_a"), 0);
+  listener.stop();
+  ASSERT_EQ(train_in_process(b, "inproc_train_b"), 0);
+
+  // Identical transitions (every task's replay file) and identical weights (the checkpoint).
+  int replay_files = 0;
+  for (const auto& entry : fs::directory_iterator(a)) {
+    if (entry.path().extension() != ".replay") continue;
+    ++replay_files;
+    const std::string bytes = file_bytes(entry.path());
+    EXPECT_GT(bytes.size(), 0U);
+    EXPECT_TRUE(bytes == file_bytes(b / entry.path().filename()))
+        << entry.path().filename() << " differs between the two runs";
+  }
+  EXPECT_GE(replay_files, 1);
+  EXPECT_GE(testing::committed_transitions(a, 200'000), 250);
+  const fs::path checkpoint = fs::path("checkpoints") / "LATEST";
+  ASSERT_TRUE(fs::exists(a / checkpoint) && fs::exists(b / checkpoint));
+  int agents = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(a / "checkpoints")) {
+    if (entry.path().extension() != ".agent") continue;
+    ++agents;
+    EXPECT_TRUE(file_bytes(entry.path()) == file_bytes(b / fs::relative(entry.path(), a)))
+        << fs::relative(entry.path(), a) << " differs between the two runs";
+  }
+  EXPECT_GE(agents, 3);  // the pincer's three tasks
+
+  // What lcm-spy shows: the run's telemetry, live on the multicast group (10 s of simulated
+  // time: STATE and CTRL_STATUS at the status rate, OBS at the policy rate, TRAINING per phase).
+  const robot::Description d = robot::load_description(kRoot + "/config/robots/pincer.yaml");
+  const auto on = [&](std::string_view name) { return listener.count(msg::channel(d.id, name)); };
+  EXPECT_GE(on(msg::kChannelState), 300);
+  EXPECT_GE(on(msg::kChannelControllerStatus), 300);
+  EXPECT_GE(on(msg::kChannelObservation), 300);
+  EXPECT_GE(on(msg::kChannelTraining), 3);
+  EXPECT_EQ(on(msg::kChannelAction), 0);
+  EXPECT_EQ(on(msg::kChannelCommand), 0);
+  EXPECT_EQ(on(msg::kChannelSimCommand), 0);
+}
+
+}  // namespace
+}  // namespace mtrf
