@@ -4,9 +4,10 @@
 //   {"type":"phase", robot, env_step, phase, task, task_id, prev_task, return, success, steps,
 //    aborted, resets_used}                                   one per phase
 //   {"type":"summary", env_step, elapsed_s, steps_per_s (since the last summary),
-//    step_ms{robot, update, other} (StepTimeSplit), resets_used, reconnects, learned,
-//    skipped, link{observations_missed, observation_duplicates, actions_not_applied, resumes},
-//    tasks,
+//    step_ms{robot, update, other}, updates_per_step, checkpoint_ms, eval_s (StepTimeSplit),
+//    resets_used, reconnects,
+//    learned, skipped, link{observations_missed, observation_duplicates, actions_not_applied,
+//    resumes}, tasks,
 //    success_rate{task: rate over the last `window` phases}, task_frequency{task: share of the
 //    phases since the last summary}, buffer{task: transitions}}   every summary_every steps
 //   {"type":"stopped", env_step, reason}                     a robot faulted or went silent
@@ -35,10 +36,14 @@ struct PhaseRecord {
   bool aborted = false;   // ended early (reset controller)
 };
 
-// Where a policy step's wall time went, mean per step since the previous summary [ms]: waiting
-// for the robot's observation, the gradient updates, and the rest (NaN: no step).
+// Where the wall time went since the previous summary. Per policy step [ms]: waiting for the
+// robot's observation, the gradient updates, and the rest, with the SAC updates run per step
+// (NaN: no step). Within the rest: the mean checkpoint [ms] (NaN: none) and the periodic
+// evaluations [s].
 struct StepTimeSplit {
   double robot_ms = NAN, update_ms = NAN, other_ms = NAN;
+  double updates_per_step = NAN;
+  double checkpoint_ms = NAN, eval_s = 0;
 };
 
 class RunMetrics {

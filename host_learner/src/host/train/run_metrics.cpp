@@ -76,7 +76,11 @@ void RunMetrics::summary(const RunState& s, const std::vector<std::int64_t>& buf
     << number(std::chrono::duration<double>(now - start_).count())
     << ", \"steps_per_s\": " << number(rate) << ", \"step_ms\": {\"robot\": "
     << number(split.robot_ms) << ", \"update\": " << number(split.update_ms)
-    << ", \"other\": " << number(split.other_ms) << "}, \"resets_used\": " << s.resets_used
+    << ", \"other\": " << number(split.other_ms)
+    << "}, \"updates_per_step\": " << number(split.updates_per_step)
+    << ", \"checkpoint_ms\": " << number(split.checkpoint_ms)
+    << ", \"eval_s\": " << number(split.eval_s)
+    << ", \"resets_used\": " << s.resets_used
     << ", \"reconnects\": " << s.reconnects
     << ", \"learned\": " << s.learned_transitions << ", \"skipped\": " << s.skipped_transitions
     << ", \"link\": {\"observations_missed\": " << link.observations_missed

@@ -45,7 +45,9 @@ struct RobotRun {
 struct StepTimes {
   using Clock = std::chrono::steady_clock;
   double robot_s = 0, update_s = 0, total_s = 0;
-  std::int64_t steps = 0;
+  std::int64_t steps = 0, updates = 0;
+  double checkpoint_s = 0, eval_s = 0;  // included in total_s
+  std::int64_t checkpoints = 0;
   static double since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
   }
@@ -145,6 +147,8 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
 }
 
 int Trainer::run() {
+  auto run_start = StepTimes::Clock::now();
+  std::int64_t first_step = state_.env_steps;
   RobotEnvConfig env_config;
   env_config.lcm_url = o_.lcm_url;
   env_config.timeout = o_.timeout;
@@ -182,6 +186,8 @@ int Trainer::run() {
                    schedule_->slots()[static_cast<std::size_t>(r.slot)].name.c_str());
     }
     step_end_ = StepTimes::Clock::now();
+    run_start = step_end_;
+    first_step = state_.env_steps;
     while (state_.env_steps < o_.steps && !stop_requested()) {
       for (RobotRun& r : robots_) {
         try {
@@ -219,9 +225,14 @@ int Trainer::run() {
                  static_cast<long long>(state_.learned_transitions));
     return 0;
   }
+  const double seconds = StepTimes::since(run_start);
   std::fprintf(
-      stderr, "train: done: %lld steps, %lld resets used, %lld transitions learned, %lld skipped\n",
-      static_cast<long long>(state_.env_steps), static_cast<long long>(state_.resets_used),
+      stderr,
+      "train: done: %lld steps (%lld in %.0f s here: %.1f steps/s), %lld resets used, %lld "
+      "transitions learned, %lld skipped\n",
+      static_cast<long long>(state_.env_steps), static_cast<long long>(state_.env_steps - first_step),
+      seconds, seconds > 0 ? static_cast<double>(state_.env_steps - first_step) / seconds : 0.0,
+      static_cast<long long>(state_.resets_used),
       static_cast<long long>(state_.learned_transitions),
       static_cast<long long>(state_.skipped_transitions));
   const LinkCounts link = link_counts();
@@ -403,7 +414,7 @@ void Trainer::act(RobotRun& r) {
 // The updates the last stored transition earned (SAC, and RND's predictor for a novelty slot).
 void Trainer::train_owed(RobotRun& r) {
   if (r.owed_slot < 0) return;
-  policies_->learner(r.owed_slot).train();
+  times_.updates += policies_->learner(r.owed_slot).train();
   if (policies_->rnd(r.owed_slot) != nullptr) policies_->train_rnd(r.owed_slot);
   r.owed_slot = -1;
 }
@@ -453,7 +464,9 @@ void Trainer::end_phase(RobotRun& r, bool aborted) {
   // The state the new slot starts from, reached by the task that led into it (sim only).
   if (const auto& s = r.env->sim_state())
     archive_->append(state_.robot_slot[r.id], state_.env_steps, *s);
+  const auto eval_start = StepTimes::Clock::now();
   if (periodic_eval_ && periodic_eval_->maybe_run(*r.env, state_.env_steps, r.obs)) {
+    times_.eval_s += StepTimes::since(eval_start);
     r.state = family_->state(r.obs, r.env->bodies());
     family_->features(r.state, r.f);
     phase_start_ = std::chrono::steady_clock::now();
@@ -491,7 +504,12 @@ void Trainer::summarise() {
     split.robot_ms = times_.robot_s * per_step_ms;
     split.update_ms = times_.update_s * per_step_ms;
     split.other_ms = (times_.total_s - times_.robot_s - times_.update_s) * per_step_ms;
+    split.updates_per_step =
+        static_cast<double>(times_.updates) / static_cast<double>(times_.steps);
   }
+  if (times_.checkpoints > 0)
+    split.checkpoint_ms = 1000.0 * times_.checkpoint_s / static_cast<double>(times_.checkpoints);
+  split.eval_s = times_.eval_s;
   times_ = StepTimes{};
   metrics_->summary(state_, sizes, link_counts(), resumes(), split);
   std::fprintf(stderr,
@@ -518,11 +536,14 @@ std::int64_t Trainer::resumes() const {
 }
 
 void Trainer::checkpoint() {
+  const auto start = StepTimes::Clock::now();
   fs::path folder;
   try {
     folder = folder_.begin_checkpoint(state_.env_steps);
     policies_->save(folder);
     folder_.commit_checkpoint(folder, state_);
+    times_.checkpoint_s += StepTimes::since(start);
+    ++times_.checkpoints;
   } catch (const std::exception& e) {
     // Typically a full disk. What is committed stays: the previous checkpoint and the replay.
     std::error_code ignored;
