@@ -10,7 +10,8 @@
 //   training      `host_learner train` (host::train, MTRF, one update per step) on both stacks:
 //                 the median steps/s of the summary intervals that ran one update per step,
 //                 and where a step's time went (waiting for the robot, updating, the rest).
-// One JSON line per family and stack:
+// Each figure is measured right before its training run, so the three are side by side; the
+// "alone" ones are medians of 5 chunks. One JSON line per family and stack:
 //   {"bench": "training_throughput", "family", "stack", "update_only_per_s",
 //    "stack_only_per_s", "steps_per_s", "ratio" (= steps_per_s / min(update_only_per_s,
 //    stack_only_per_s)), "updates_per_step", "step_ms": {robot, update, other},
@@ -62,6 +63,9 @@ using Clock = std::chrono::steady_clock;
 
 const std::string kRoot = MTRF_SOURCE_DIR;
 const std::string kUrl = "udpm://239.255.76.67:7667?ttl=0";
+// The "alone" figures are medians over this many equal chunks: a shared VM slows down for
+// seconds at a time, and one slow stretch should not set the figure.
+constexpr int kChunks = 5;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -157,13 +161,17 @@ double update_only_per_s(const host::TaskFamily& family, int updates) {
     learner.store(o, a, -1.0f, next, false);
     learner.train();
   }
-  const auto t0 = Clock::now();
-  for (int i = 0; i < updates; ++i) {
-    random(o), random(a), random(next);
-    learner.store(o, a, -1.0f, next, false);
-    learner.train();
+  std::vector<double> rates;
+  for (int chunk = 0; chunk < kChunks; ++chunk) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < updates / kChunks; ++i) {
+      random(o), random(a), random(next);
+      learner.store(o, a, -1.0f, next, false);
+      learner.train();
+    }
+    rates.push_back((updates / kChunks) / seconds_since(t0));
   }
-  return updates / seconds_since(t0);
+  return median(rates);
 }
 
 // Policy steps/s of a session answered at once by uniform random actions.
@@ -174,14 +182,17 @@ double stack_only_per_s(const host::TaskFamily& family, const robot::Description
   sac::Rng rng(3);
   std::vector<float> a(static_cast<std::size_t>(family.act_dim()));
   const observation_t* obs = &env.next_observation();
-  Clock::time_point t0;
-  for (int k = 0; k <= steps; ++k) {
-    if (k == 0) t0 = Clock::now();  // from the session's first answer on
-    for (float& x : a) x = rng.uniform(-1.0f, 1.0f);
-    env.send_action(*obs, family.action(0, *obs, a, k % 100));
-    obs = &env.next_observation();
+  std::vector<double> rates;
+  for (int chunk = 0; chunk < kChunks; ++chunk) {
+    const auto t0 = Clock::now();
+    for (int k = 0; k < steps / kChunks; ++k) {
+      for (float& x : a) x = rng.uniform(-1.0f, 1.0f);
+      env.send_action(*obs, family.action(0, *obs, a, k % 100));
+      obs = &env.next_observation();
+    }
+    rates.push_back((steps / kChunks) / seconds_since(t0));
   }
-  return steps / seconds_since(t0);
+  return median(rates);
 }
 
 struct Training {
@@ -269,8 +280,8 @@ int main(int argc, char** argv) {
     const std::string robot_path = kRoot + "/" + family->robot_file();
     const std::string scene_path = kRoot + "/" + family->scene_file();
     const robot::Description d = robot::load_description(robot_path);
-    const double update_rate = update_only_per_s(*family, updates);
     for (const bool in_process : {true, false}) {
+      const double update_rate = update_only_per_s(*family, updates);
       host::RobotEnvConfig env;
       env.robot_id = d.id;
       env.lcm_url = kUrl;

@@ -111,8 +111,10 @@ LoopResult run_lockstep(const robot::Description& d, Controller& controller, Com
     controller.step_rt(now, 0);
     ++result.cycles;
     if (options.step_plant) options.step_plant();
-    // The sim answers this cycle's commands; its replies are the next cycle's input.
-    for (std::size_t b = 0; b < bus.bus_count(); ++b) {
+    // The sim answers this cycle's commands; its replies are the next cycle's input. It flushes
+    // its buses in order: waiting on the last one first, the others are ready when it is, so a
+    // cycle costs one wake-up, not one per bus.
+    for (std::size_t b = bus.bus_count(); b-- > 0;) {
       const hw::WaitResult w =
           bus.bus(b).wait_rt(std::chrono::milliseconds(options.reply_timeout_ms));
       if (w == hw::WaitResult::kPeerLost) ++lost_peer_waits;

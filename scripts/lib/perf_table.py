@@ -83,6 +83,20 @@ def main():
                 f"steps/s, cost ratio {r['cost_ratio']:.2f}",
                 "`mtrf_bench_sim_throughput` (sim + virtual bus + controller at 1 kHz, trivial host)")
     for r in rows:
+        if r.get("item") == "training_throughput" and "stack" in r:
+            def fig(x, fmt):
+                return "-" if x is None else format(x, fmt)
+            ms = r["step_ms"]
+            add(f"training throughput, {r['family']}, {r['stack']} stack: steps/s (update alone, "
+                f"stack alone; ratio to the smaller)",
+                f"{fig(r['steps_per_s'], '.1f')} ({fig(r['update_only_per_s'], '.0f')}, "
+                f"{fig(r['stack_only_per_s'], '.0f')}; {fig(r['ratio'], '.2f')}); per step "
+                f"{fig(ms['robot'], '.2f')} ms robot, {fig(ms['update'], '.2f')} ms update, "
+                f"{fig(ms['other'], '.2f')} ms other; checkpoint {fig(r['checkpoint_ms'], '.0f')} "
+                f"ms, evaluation pass {fig(r['eval_s_per_pass'], '.1f')} s",
+                "`mtrf_bench_training_throughput` in `scripts/netns-run` (MTRF, one update per "
+                "step, 256x256 batch 256, 1 thread)")
+    for r in rows:
         if r.get("item") == "shm_bus" and r.get("bench") == "shm_bus_roundtrip":
             add("ShmBus round trip between processes (p50 µs)", us(r["rtt_us_p50"]),
                 "`mtrf_bench_shm_bus`")

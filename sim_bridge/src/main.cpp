@@ -118,8 +118,11 @@ int run(int argc, char** argv) {
   double worst_late_s = 0;
   while (!g_stop.load() && (max_cycles < 0 || plant.cycles() < max_cycles)) {
     if (lockstep) {
-      for (auto* b : plant.buses()) {
-        if (b->wait_rt(std::chrono::milliseconds(command_timeout_ms)) !=
+      // The controller flushes its buses in order: waiting on the last one first, the others are
+      // ready when it is, so a cycle costs one wake-up, not one per bus.
+      const auto& waits = plant.buses();
+      for (auto b = waits.rbegin(); b != waits.rend(); ++b) {
+        if ((*b)->wait_rt(std::chrono::milliseconds(command_timeout_ms)) !=
             mtrf::hw::WaitResult::kReady)
           ++missed;
       }
