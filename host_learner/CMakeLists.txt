@@ -70,8 +70,16 @@ target_sources(mtrf_host PRIVATE
   src/host/tools/reward_tool.cpp)
 target_link_libraries(mtrf_host PRIVATE yaml-cpp CLI11::CLI11)
 
+# --stack in-process: the robots simulated in the host's process (sim_robot/). A library of its
+# own, so mtrf::host itself never depends on the simulator.
+add_library(mtrf_host_in_process src/host/in_process_robots.cpp)
+add_library(mtrf::host_in_process ALIAS mtrf_host_in_process)
+target_link_libraries(mtrf_host_in_process
+  PUBLIC mtrf::host PRIVATE mtrf::sim_robot mtrf::robot_description mtrf::options)
+
 add_executable(host_learner src/host/main.cpp)
-target_link_libraries(host_learner PRIVATE mtrf::host mtrf::sac mtrf::robot_description mtrf::robot_bindings
-                                           mtrf::sim_robot CLI11::CLI11 mtrf::options)
+target_link_libraries(host_learner PRIVATE mtrf::host mtrf::host_in_process mtrf::sac
+                                           mtrf::robot_description mtrf::robot_bindings
+                                           CLI11::CLI11 mtrf::options)
 target_compile_definitions(host_learner PRIVATE MTRF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(host_learner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

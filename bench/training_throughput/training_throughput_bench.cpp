@@ -43,6 +43,7 @@
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "mtrf/host/in_process_robots.hpp"
 #include "mtrf/host/robot_env.hpp"
 #include "mtrf/host/task_family.hpp"
 #include "mtrf/host/trainer.hpp"
@@ -51,7 +52,6 @@
 #include "mtrf/sac/rng.hpp"
 #include "mtrf/sac/sac_learner.hpp"
 #include "mtrf/sac/threads.hpp"
-#include "mtrf/sim_robot/in_process_robot.hpp"
 
 extern char** environ;
 
@@ -124,23 +124,6 @@ struct ProcessStack {
              logs / "rt_controller.log") {}
   Child sim, ctrl;
 };
-
-struct InProcess final : host::LocalRobot {
-  InProcess(robot::Description d, lcm::LCM& env_lcm, sim_robot::InProcessConfig c)
-      : robot(std::move(d), env_lcm, std::move(c)) {}
-  sim_robot::InProcessRobot robot;
-};
-
-host::LocalRobotFactory in_process_factory() {
-  return [](lcm::LCM& env_lcm, const std::string& /*robot_id*/,
-            const host::LocalRobotSpec& spec) {
-    sim_robot::InProcessConfig c;
-    c.scene_path = spec.scene_path;
-    c.seed = static_cast<std::uint32_t>(spec.seed);
-    c.mirror_url = kUrl;
-    return std::make_unique<InProcess>(robot::load_description(spec.robot_path), env_lcm, c);
-  };
-}
 
 // store + one update + snapshot refresh per call, from a full buffer of random transitions.
 double update_only_per_s(const host::TaskFamily& family, int updates) {
@@ -291,10 +274,10 @@ int main(int argc, char** argv) {
       const fs::path logs = work / (name + (in_process ? "_in_process" : "_processes"));
       fs::create_directories(logs);
       if (in_process) {
-        env.local_robot = in_process_factory();
+        env.local_robot = host::in_process_robots(kUrl);
         env.local_spec = {robot_path, scene_path, 1};
         stack_rate = stack_only_per_s(*family, d, env, stack_steps);
-        t = train(name, logs / "run", steps, in_process_factory());
+        t = train(name, logs / "run", steps, host::in_process_robots(kUrl));
       } else {
         {
           ProcessStack stack(robot_path, scene_path, logs);

@@ -110,7 +110,6 @@ InProcessRobot::InProcessRobot(robot::Description d, lcm::LCM& host_lcm, InProce
     host_side_subscriptions_.push_back(host_lcm_->subscribe(
         channel(d_, msg::kChannelTraining), &InProcessRobot::to_mirror, this));
   }
-  // Every subscription above may be queued for: none of them drops what the other side waits for.
   std::fprintf(stderr, "sim_robot: %s in process on %s, %zu joints, lockstep%s\n", d_.id.c_str(),
                config_.scene_path.c_str(), d_.joints.size(),
                mirror_lcm_ ? ", telemetry mirrored to LCM" : "");

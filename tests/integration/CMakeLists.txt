@@ -28,7 +28,7 @@ mtrf_add_process_test(lockstep_determinism_tests lockstep_determinism_test.cpp
 # is deterministic and its telemetry is on the multicast group.
 mtrf_add_process_test(in_process_robot_tests in_process_robot_test.cpp
   InProcessRobot.BitIdenticalToTheProcessesDeterministicTrainingTelemetryOnLcm integration 300)
-target_link_libraries(in_process_robot_tests PRIVATE mtrf::host mtrf::sim_robot
+target_link_libraries(in_process_robot_tests PRIVATE mtrf::host mtrf::host_in_process
                                                      mtrf::robot_description)
 
 # Training end to end: sim_bridge + rt_controller + host_learner train (issue 7).

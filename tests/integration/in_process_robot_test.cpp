@@ -26,10 +26,10 @@
 #include <gtest/gtest.h>
 
 #include "host_fixture.hpp"
+#include "mtrf/host/in_process_robots.hpp"
 #include "mtrf/host/robot_env.hpp"
 #include "mtrf/msg/messages.hpp"
 #include "mtrf/robot_description/loader.hpp"
-#include "mtrf/sim_robot/in_process_robot.hpp"
 #include "process.hpp"
 #include "run_dir.hpp"
 
@@ -41,12 +41,6 @@ using namespace std::chrono_literals;
 
 const std::string kRoot = MTRF_SOURCE_DIR;
 constexpr int kSteps = 30;
-
-struct Local final : host::LocalRobot {
-  Local(robot::Description d, lcm::LCM& env_lcm, sim_robot::InProcessConfig c)
-      : robot(std::move(d), env_lcm, std::move(c)) {}
-  sim_robot::InProcessRobot robot;
-};
 
 // q and qd of every observation of a session driven by a scripted host: hand joints follow a
 // sinusoid around their observed positions, the end effector a small circle around its own.
@@ -99,14 +93,7 @@ TEST(InProcessRobot, JointTrajectoriesBitIdenticalToTheThreeProcessLockstepStack
     processes = scripted_run(d, env);
   }
   host::RobotEnvConfig local = env_config(d);
-  local.local_robot = [](lcm::LCM& env_lcm, const std::string& /*robot_id*/,
-                         const host::LocalRobotSpec& spec) {
-    sim_robot::InProcessConfig c;
-    c.scene_path = spec.scene_path;
-    c.seed = static_cast<std::uint32_t>(spec.seed);
-    c.mirror_url = testing::kUrl;
-    return std::make_unique<Local>(robot::load_description(spec.robot_path), env_lcm, c);
-  };
+  local.local_robot = host::in_process_robots(testing::kUrl);
   local.local_spec = {d.source_path, scene, 7};
   host::RobotEnv env(robot::to_message_layout(d), local);
   const auto in_process = scripted_run(d, env);

@@ -8,8 +8,8 @@
 #   - the comparison plots of grasp (evaluation and training success) and every method's
 #     task-frequency plot are non-empty PNGs;
 #   - hand_arm.md reports a throughput > 0 and the projection to the paper's budget;
-#   - the performance table has the controller cycle, the action-to-torque latency and the
-#     lockstep throughput rows.
+#   - the performance table has the controller cycle, the action-to-torque latency, the
+#     lockstep throughput and the training throughput (both stacks) rows.
 # Each training run starts its own private network namespace (scripts/run-sim), so this test is
 # not itself run inside one.
 set -euo pipefail
@@ -37,7 +37,8 @@ grep -Eq "= [0-9]+\.[0-9] steps/s" "$out/hand_arm.md" || fail "no throughput in 
 grep -q "M steps takes" "$out/hand_arm.md" || fail "no projection in hand_arm.md"
 perf="$out/perf/performance_table.md"
 for figure in "controller cycle compute, 23 joints" "LCM action-to-torque latency" \
-  "lockstep full stack vs raw mj_step"; do
+  "lockstep full stack vs raw mj_step" "training throughput, pincer, in-process stack" \
+  "training throughput, pincer, processes stack"; do
   grep -q "$figure" "$perf" || fail "no '$figure' row in $perf"
 done
 echo "ok: $(grep -c '^| ' "$table") table rows, $(ls "$out"/img/*.png "$out"/img/pincer/*.png | wc -l) plots"

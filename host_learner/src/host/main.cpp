@@ -20,11 +20,10 @@
 #include <CLI/CLI.hpp>
 
 #include "mtrf/host/evaluator.hpp"
+#include "mtrf/host/in_process_robots.hpp"
 #include "mtrf/host/task_family.hpp"
 #include "mtrf/host/tools.hpp"
 #include "mtrf/host/trainer.hpp"
-#include "mtrf/robot_description/loader.hpp"
-#include "mtrf/sim_robot/in_process_robot.hpp"
 
 #ifndef MTRF_SOURCE_DIR
 #error "MTRF_SOURCE_DIR must name the source tree (host_learner/CMakeLists.txt sets it)"
@@ -41,27 +40,6 @@ std::vector<std::string> split_commas(const std::string& s) {
   for (std::string item; std::getline(in, item, ',');)
     if (!item.empty()) out.push_back(item);
   return out;
-}
-
-// --stack in-process: each robot is simulated in this process (sim_robot/), its telemetry
-// mirrored onto the LCM of --lcm-url for lcm-spy.
-struct InProcess final : mtrf::host::LocalRobot {
-  InProcess(mtrf::robot::Description d, lcm::LCM& env_lcm, mtrf::sim_robot::InProcessConfig c)
-      : robot(std::move(d), env_lcm, std::move(c)) {}
-  mtrf::sim_robot::InProcessRobot robot;
-};
-
-mtrf::host::LocalRobotFactory in_process_robots(const std::string& mirror_url) {
-  return [mirror_url](lcm::LCM& env_lcm, const std::string& robot_id,
-                      const mtrf::host::LocalRobotSpec& spec) {
-    mtrf::sim_robot::InProcessConfig c;
-    c.scene_path = spec.scene_path;
-    c.seed = static_cast<std::uint32_t>(spec.seed);
-    c.mirror_url = mirror_url;
-    mtrf::robot::Description d = mtrf::robot::load_description(spec.robot_path);
-    if (robot_id != d.id) d = mtrf::robot::with_id(std::move(d), robot_id);
-    return std::make_unique<InProcess>(std::move(d), env_lcm, std::move(c));
-  };
 }
 
 const std::map<std::string, bool> kStacks = {{"lcm", false}, {"in-process", true}};
@@ -162,7 +140,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "host_learner eval: choose --auth-key FILE or, for sim, --no-auth\n");
       return 2;
     }
-    if (eval_in_process) eo.local_robot = in_process_robots(eo.lcm_url);
+    if (eval_in_process) eo.local_robot = mtrf::host::in_process_robots(eo.lcm_url);
     try {
       return mtrf::host::evaluate_run(eo);
     } catch (const std::exception& ex) {
@@ -176,7 +154,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.robots = split_commas(robots);
-  if (train_in_process) o.local_robot = in_process_robots(o.lcm_url);
+  if (train_in_process) o.local_robot = mtrf::host::in_process_robots(o.lcm_url);
   o.reconnect_s = std::chrono::seconds(reconnect_s);
   o.fault_reset_delay = std::chrono::milliseconds(fault_reset_delay_ms);
   try {

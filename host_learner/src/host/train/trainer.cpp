@@ -147,8 +147,8 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
 }
 
 int Trainer::run() {
-  auto run_start = StepTimes::Clock::now();
-  std::int64_t first_step = state_.env_steps;
+  StepTimes::Clock::time_point run_start;  // this process's rate: from the first step on
+  std::int64_t first_step = 0;
   RobotEnvConfig env_config;
   env_config.lcm_url = o_.lcm_url;
   env_config.timeout = o_.timeout;
