@@ -10,18 +10,19 @@
 //   training      `host_learner train` (host::train, MTRF, one update per step) on both stacks:
 //                 the median steps/s of the summary intervals that ran one update per step,
 //                 and where a step's time went (waiting for the robot, updating, the rest).
-// Each figure is measured right before its training run, so the three are side by side; the
-// "alone" ones are medians of 5 chunks. One JSON line per family and stack:
-//   {"bench": "training_throughput", "family", "stack", "update_only_per_s",
-//    "stack_only_per_s", "steps_per_s", "ratio" (= steps_per_s / min(update_only_per_s,
-//    stack_only_per_s)), "updates_per_step", "step_ms": {robot, update, other},
-//    "checkpoint_ms", "eval_s_per_pass"}
+// The three are measured one right after the other ("alone" ones: medians of 5 chunks), and
+// that --repeats times (default 3). One JSON line per family and stack, medians over the
+// repetitions:
+//   {"bench": "training_throughput", "family", "stack", "repeats", "update_only_per_s",
+//    "stack_only_per_s", "steps_per_s", "ratio" (steps_per_s / min(update_only_per_s,
+//    stack_only_per_s), per repetition), "updates_per_step", "step_ms": {robot, update,
+//    other}, "checkpoint_ms", "eval_s_per_pass"}
 // The periodic evaluation (5 trials per task at the end) and the checkpoints run in the
 // training measurement; their costs are reported from the trainer's own summary lines.
 // Needs the multicast route of scripts/netns-run (the three-process stack speaks UDP, and the
 // in-process robot mirrors its telemetry). Usage:
 //   scripts/netns-run build/bench/training_throughput/mtrf_bench_training_throughput
-//       [--families pincer,basketball] [--steps 3000] [--stack-steps 1000]
+//       [--families pincer,basketball] [--steps 3000] [--stack-steps 1000] [--repeats 3]
 
 #include <algorithm>
 #include <chrono>
@@ -241,13 +242,16 @@ Training train(const std::string& family, const fs::path& run, int steps,
 int main(int argc, char** argv) {
   CLI::App app{"training throughput: update alone, stack alone and training, both stacks"};
   std::string families = "pincer,basketball";
-  int steps = 3000, stack_steps = 1000, updates = 500;
+  int steps = 3000, stack_steps = 1000, updates = 500, repeats = 3;
   app.add_option("--families", families, "comma-separated families")->capture_default_str();
   app.add_option("--steps", steps, "training steps per run")->capture_default_str();
   app.add_option("--stack-steps", stack_steps, "policy steps of each stack-alone run")
       ->capture_default_str();
   app.add_option("--updates", updates, "updates of the update-alone measurement")
       ->capture_default_str();
+  app.add_option("--repeats", repeats, "repetitions of the three measurements (medians)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   if (std::getenv("MTRF_IN_NETNS") == nullptr) {
     std::fprintf(stderr, "training_throughput: run it inside scripts/netns-run\n");
@@ -264,39 +268,53 @@ int main(int argc, char** argv) {
     const std::string scene_path = kRoot + "/" + family->scene_file();
     const robot::Description d = robot::load_description(robot_path);
     for (const bool in_process : {true, false}) {
-      const double update_rate = update_only_per_s(*family, updates);
-      host::RobotEnvConfig env;
-      env.robot_id = d.id;
-      env.lcm_url = kUrl;
-      env.timeout = std::chrono::seconds(30);
-      double stack_rate = NAN;
-      Training t;
-      const fs::path logs = work / (name + (in_process ? "_in_process" : "_processes"));
-      fs::create_directories(logs);
-      if (in_process) {
-        env.local_robot = host::in_process_robots(kUrl);
-        env.local_spec = {robot_path, scene_path, 1};
-        stack_rate = stack_only_per_s(*family, d, env, stack_steps);
-        t = train(name, logs / "run", steps, host::in_process_robots(kUrl));
-      } else {
-        {
+      // Each repetition measures the three figures one right after the other; the ratio is
+      // taken per repetition, so a slow stretch of the VM moves all three or none.
+      std::vector<double> update_rates, stack_rates, ratios;
+      std::vector<Training> runs;
+      for (int rep = 0; rep < repeats; ++rep) {
+        const fs::path logs = work / (name + (in_process ? "_in_process_" : "_processes_") +
+                                      std::to_string(rep));
+        fs::create_directories(logs);
+        update_rates.push_back(update_only_per_s(*family, updates));
+        host::RobotEnvConfig env;
+        env.robot_id = d.id;
+        env.lcm_url = kUrl;
+        env.timeout = std::chrono::seconds(30);
+        if (in_process) {
+          env.local_robot = host::in_process_robots(kUrl);
+          env.local_spec = {robot_path, scene_path, 1};
+          stack_rates.push_back(stack_only_per_s(*family, d, env, stack_steps));
+          runs.push_back(train(name, logs / "run", steps, host::in_process_robots(kUrl)));
+        } else {
+          {
+            ProcessStack stack(robot_path, scene_path, logs);
+            stack_rates.push_back(stack_only_per_s(*family, d, env, stack_steps));
+          }
           ProcessStack stack(robot_path, scene_path, logs);
-          stack_rate = stack_only_per_s(*family, d, env, stack_steps);
+          runs.push_back(train(name, logs / "run", steps, {}));
         }
-        ProcessStack stack(robot_path, scene_path, logs);
-        t = train(name, logs / "run", steps, {});
+        ratios.push_back(runs.back().steps_per_s /
+                         std::min(update_rates.back(), stack_rates.back()));
       }
+      auto med = [&](double Training::*field) {
+        std::vector<double> v;
+        for (const Training& t : runs) v.push_back(t.*field);
+        return median(v);
+      };
       std::printf(
           "{\"bench\": \"training_throughput\", \"family\": \"%s\", \"stack\": \"%s\", "
-          "\"update_only_per_s\": %s, \"stack_only_per_s\": %s, \"steps_per_s\": %s, "
-          "\"ratio\": %s, \"updates_per_step\": %s, \"step_ms\": {\"robot\": %s, \"update\": %s, "
-          "\"other\": %s}, \"checkpoint_ms\": %s, \"eval_s_per_pass\": %s}\n",
-          name.c_str(), in_process ? "in-process" : "processes", number(update_rate).c_str(),
-          number(stack_rate).c_str(), number(t.steps_per_s).c_str(),
-          number(t.steps_per_s / std::min(update_rate, stack_rate)).c_str(),
-          number(t.updates_per_step).c_str(), number(t.robot_ms).c_str(),
-          number(t.update_ms).c_str(), number(t.other_ms).c_str(),
-          number(t.checkpoint_ms).c_str(), number(t.eval_s_per_pass).c_str());
+          "\"repeats\": %d, \"update_only_per_s\": %s, \"stack_only_per_s\": %s, "
+          "\"steps_per_s\": %s, \"ratio\": %s, \"updates_per_step\": %s, \"step_ms\": "
+          "{\"robot\": %s, \"update\": %s, \"other\": %s}, \"checkpoint_ms\": %s, "
+          "\"eval_s_per_pass\": %s}\n",
+          name.c_str(), in_process ? "in-process" : "processes", repeats,
+          number(median(update_rates)).c_str(), number(median(stack_rates)).c_str(),
+          number(med(&Training::steps_per_s)).c_str(), number(median(ratios)).c_str(),
+          number(med(&Training::updates_per_step)).c_str(),
+          number(med(&Training::robot_ms)).c_str(), number(med(&Training::update_ms)).c_str(),
+          number(med(&Training::other_ms)).c_str(), number(med(&Training::checkpoint_ms)).c_str(),
+          number(med(&Training::eval_s_per_pass)).c_str());
       std::fflush(stdout);
     }
   }

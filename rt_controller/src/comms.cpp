@@ -310,9 +310,12 @@ bool Comms::exchange_observation(int64_t now_ns, int timeout_ms) {
 
 bool Comms::wait_for_command(int64_t now_ns, int timeout_ms) {
   const int64_t before = commands_accepted_;
+  const int64_t refused_before = command_gate_.refusals().total;
   publish_observation(now_ns);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-  while (commands_accepted_ == before) {
+  // A refused command ends the wait too: the loop goes on and its CTRL_STATUS tells the sender
+  // (a host with the wrong key learns it from the refusal counters at once).
+  while (commands_accepted_ == before && command_gate_.refusals().total == refused_before) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
                           deadline - std::chrono::steady_clock::now())
                           .count();

@@ -31,6 +31,11 @@ mtrf_add_process_test(in_process_robot_tests in_process_robot_test.cpp
 target_link_libraries(in_process_robot_tests PRIVATE mtrf::host mtrf::host_in_process
                                                      mtrf::robot_description)
 
+# A host with the wrong key (or none) is told so within a second (the controller's refusals).
+mtrf_add_process_test(key_mismatch_tests key_mismatch_test.cpp
+  KeyMismatch.TheHostSaysWrongKeyWithinASecondAndARightKeyStillStarts "integration;fault" 120)
+target_link_libraries(key_mismatch_tests PRIVATE mtrf::host mtrf::robot_description)
+
 # Training end to end: sim_bridge + rt_controller + host_learner train (issue 7).
 mtrf_add_process_test(training_tests training_test.cpp
   Training.EndToEndRunsResumesAndFollowsTheTaskGraph integration 900)

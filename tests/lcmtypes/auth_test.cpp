@@ -88,5 +88,49 @@ TEST_F(AuthKeyFile, RefusesAShortOrMissingKey) {
   EXPECT_THROW(AuthKey::load(path_.string()), std::runtime_error);
 }
 
+std::string refusal(const fs::path& path) {
+  try {
+    AuthKey::load(path.string());
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A key another user owns (mode 0600 or not) is someone else's secret, or was planted.
+TEST_F(AuthKeyFile, RefusesAKeyAnotherUserOwns) {
+  write(std::string(48, 's'), 0600);
+  const uid_t other = ::geteuid() == 0 ? 1 : 0;
+  if (::chown(path_.c_str(), other, static_cast<gid_t>(-1)) != 0)
+    GTEST_SKIP() << "cannot give the file to uid " << other << " (not root)";
+  const std::string why = refusal(path_);
+  EXPECT_NE(why.find("owned by uid " + std::to_string(other)), std::string::npos) << why;
+}
+
+TEST_F(AuthKeyFile, RefusesAnOversizedKeyAndADirectory) {
+  write(std::string(AuthKey::kMaxKeyBytes + 1, 's'), 0600);
+  EXPECT_NE(refusal(path_).find("at most 4096"), std::string::npos) << refusal(path_);
+  fs::remove(path_);
+  fs::create_directory(path_);
+  ::chmod(path_.c_str(), 0700);
+  EXPECT_NE(refusal(path_).find("not a regular file"), std::string::npos) << refusal(path_);
+  fs::remove(path_);
+}
+
+// Keys copied, moved and assigned over keep signing with the secret they hold.
+TEST(Auth, KeysCopiedMovedAndAssignedSignAlike) {
+  command_t c = make_command(command_t::VERB_RESUME, 9);
+  sign(c, kKey);
+  AuthKey copy = kKey;
+  AuthKey moved = std::move(copy);
+  AuthKey assigned = kOtherKey;
+  assigned = moved;
+  EXPECT_TRUE(verify(c, moved));
+  EXPECT_TRUE(verify(c, assigned));
+  assigned = AuthKey::disabled();
+  EXPECT_FALSE(assigned.enabled());
+  EXPECT_TRUE(assigned.secret().empty());
+}
+
 }  // namespace
 }  // namespace mtrf::msg

@@ -82,8 +82,11 @@ void RobotEnv::on_mocap(const lcm::ReceiveBuffer* rbuf, const std::string& /*cha
 
 void RobotEnv::on_status(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   controller_status_t s;
-  if (msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, s))
-    status_ = s;
+  if (!msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, s))
+    return;
+  bad_tags_ = s.rejected_action_by_reason[controller_status_t::REJECT_BAD_AUTH] +
+              s.rejected_command_by_reason[controller_status_t::REJECT_BAD_AUTH];
+  status_ = std::move(s);
 }
 
 void RobotEnv::on_observation(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
@@ -141,7 +144,12 @@ void RobotEnv::start_session(int64_t session_id) {
   last_step_ = -1;  // a new session numbers its steps from 0
   answered_step_ = -1;
   latest_.reset();
+  const int64_t bad_tags_before = bad_tags_;
+  int64_t sent = 1;
   command(command_t::VERB_START_SESSION);
+  // A controller that accepts our tag runs the session at its next policy step; half a second
+  // without, and every start_session refused for its tag, is a key mismatch.
+  const auto diagnose_from = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
   // Right after a reset_fault the controller shows IDLE while its motors are still being
   // enabled and refuses start_session (RefusedMode, the id is not used up): ask again.
   auto retry_at = std::chrono::steady_clock::now() + std::chrono::milliseconds(250);
@@ -150,8 +158,19 @@ void RobotEnv::start_session(int64_t session_id) {
         if (status_ && status_->mode == controller_status_t::MODE_RUNNING &&
             status_->session_id == session_)
           return true;
+        if (bad_tags_ - bad_tags_before >= sent && std::chrono::steady_clock::now() > diagnose_from) {
+          throw RobotError(
+              RobotError::Kind::Auth,
+              "the controller of robot '" + config_.robot_id + "' refuses our tags: wrong key? (" +
+                  std::to_string(bad_tags_ - bad_tags_before) + " refused for a bad tag since our " +
+                  std::to_string(sent) + " start_session; this host " +
+                  (config_.key.enabled() ? "signs with its key" : "sends unsigned (--no-auth)") +
+                  ", the controller has authentication " +
+                  (status_->auth_enabled != 0 ? "on" : "off") + ")");
+        }
         if (std::chrono::steady_clock::now() > retry_at) {
           command(command_t::VERB_START_SESSION);
+          ++sent;
           retry_at += std::chrono::milliseconds(250);
         }
         return false;

@@ -33,6 +33,7 @@ class RobotError : public std::runtime_error {
     Silent,        // no status or observation within the timeout (controller gone or restarting)
     SessionEnded,  // the controller ended our session (SAFE_IDLE after a long silence of ours)
     Setup,         // LCM could not be opened
+    Auth,          // the controller refuses our tags: a wrong key, or a key on one side only
   };
   RobotError(Kind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
   Kind kind() const { return kind_; }
@@ -82,7 +83,9 @@ class RobotEnv {
   RobotEnv(msg::Layout layout, RobotEnvConfig config);
 
   // Waits for the controller to be ready (IDLE or SAFE_IDLE), starts `session_id`, waits for
-  // RUNNING.
+  // RUNNING. Throws RobotError Auth when, half a second after the first start_session, the
+  // controller is not RUNNING and its CTRL_STATUS counts at least as many refusals for a bad
+  // tag since then as we sent start_session (a key mismatch, said within a second).
   void start_session(int64_t session_id);
   // The next observation after the last one returned (blocks up to the timeout).
   const observation_t& next_observation();
@@ -143,6 +146,7 @@ class RobotEnv {
   int64_t action_seq_ = 0;
   int64_t resumes_ = 0;
   LinkCounts link_;
+  int64_t bad_tags_ = 0;  // ACTION and COMMAND the controller refused for a bad tag (its count)
   int64_t answered_step_ = -1;  // the observation step our newest action answered (this session)
   int64_t answer_seq_ = -1;     // that action's seq
   std::unique_ptr<LocalRobot> local_;  // after lcm_: stopped before it closes

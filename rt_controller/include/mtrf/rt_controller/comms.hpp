@@ -59,8 +59,8 @@ class Comms {
   // Lockstep: publishes OBS for the next step, then waits up to timeout_ms for the action that
   // answers it (obs_step == that step). True when it arrived.
   bool exchange_observation(int64_t now_ns, int timeout_ms);
-  // Lockstep IDLE: publishes the observation, then waits up to timeout_ms (wall clock) for an
-  // accepted command. Returns false on timeout.
+  // Lockstep IDLE: publishes the observation, then waits up to timeout_ms (wall clock) for a
+  // command, accepted or refused. Returns false on timeout.
   bool wait_for_command(int64_t now_ns, int timeout_ms);
 
   const StateSnapshot& state() const { return state_; }
