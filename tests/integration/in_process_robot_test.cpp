@@ -9,7 +9,9 @@
 //   transitions and ends with identical weights (pipelined training is deterministic);
 // - while it trains, its STATE, CTRL_STATUS, OBS and TRAINING reach a listener on the UDP
 //   multicast group (what lcm-spy and lcm-log see), and none of its ACTION, COMMAND or
-//   SIM_COMMAND do.
+//   SIM_COMMAND do;
+// - with --random-steps, a policy trains from its first batch instead of waiting for a warm-up
+//   of its own.
 
 #include <atomic>
 #include <cmath>
@@ -157,14 +159,16 @@ std::string file_bytes(const fs::path& p) {
   return bytes.str();
 }
 
-int train_in_process(const fs::path& run, const std::string& log_name) {
-  testing::Process host({MTRF_HOST_LEARNER, "train", "--family", "pincer", "--method", "mtrf",
-                         "--run-dir", run.string(), "--steps", "300", "--seed", "5",
-                         "--initial-random-steps", "50", "--checkpoint-every", "300",
-                         "--summary-every", "100", "--no-auth", "--lcm-url", testing::kUrl,
-                         "--stack", "in-process", "--sac-config",
-                         kRoot + "/tests/integration/fixtures/small_sac.yaml"},
-                        testing::log_path(log_name));
+int train_in_process(const fs::path& run, const std::string& log_name,
+                     std::vector<std::string> random = {"--initial-random-steps", "50"}) {
+  std::vector<std::string> argv = {MTRF_HOST_LEARNER, "train", "--family", "pincer", "--method",
+                                   "mtrf", "--run-dir", run.string(), "--steps", "300", "--seed",
+                                   "5", "--checkpoint-every", "300", "--summary-every", "100",
+                                   "--no-auth", "--lcm-url", testing::kUrl, "--stack",
+                                   "in-process", "--sac-config",
+                                   kRoot + "/tests/integration/fixtures/small_sac.yaml"};
+  argv.insert(argv.end(), random.begin(), random.end());
+  testing::Process host(argv, testing::log_path(log_name));
   const int rc = host.wait_exit(180s);
   if (rc != 0) ADD_FAILURE() << host.log();
   return rc;
@@ -212,6 +216,37 @@ TEST(InProcessRobot, PipelinedTrainingIsDeterministicAndItsTelemetryIsOnLcm) {
   EXPECT_EQ(on(msg::kChannelAction), 0);
   EXPECT_EQ(on(msg::kChannelCommand), 0);
   EXPECT_EQ(on(msg::kChannelSimCommand), 0);
+}
+
+// updates_per_step of every summary line of a run.
+std::vector<double> updates_per_step(const fs::path& run) {
+  std::vector<double> out;
+  std::ifstream in(run / "metrics.jsonl");
+  for (std::string line; std::getline(in, line);) {
+    const auto at = line.find("\"updates_per_step\": ");
+    if (line.find("\"type\": \"summary\"") == std::string::npos || at == std::string::npos)
+      continue;
+    out.push_back(std::atof(line.c_str() + at + 20));
+  }
+  return out;
+}
+
+// --random-steps 50: the run's first 50 steps are random, then the policy acts from its network
+// and trains from its first batch (32 transitions here), although each policy's own warm-up
+// (--initial-random-steps 1000) would hold it back for the whole 300-step run.
+TEST(InProcessRobot, RunLevelRandomStepsLetAPolicyTrainFromItsFirstBatch) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+  const fs::path own = testing::fresh_run_dir("inproc_own"), run = testing::fresh_run_dir("inproc_run");
+  ASSERT_EQ(train_in_process(own, "inproc_own", {"--initial-random-steps", "1000"}), 0);
+  ASSERT_EQ(train_in_process(run, "inproc_run",
+                             {"--initial-random-steps", "1000", "--random-steps", "50"}),
+            0);
+  const std::vector<double> waited = updates_per_step(own), trained = updates_per_step(run);
+  ASSERT_EQ(waited.size(), 3U);
+  ASSERT_EQ(trained.size(), 3U);
+  for (double u : waited) EXPECT_EQ(u, 0.0) << "a policy trained inside its own warm-up";
+  // From the 32nd transition of a task's pool on, each of its steps earns an update.
+  for (double u : trained) EXPECT_GT(u, 0.5) << "the policy did not train from its first batch";
 }
 
 }  // namespace

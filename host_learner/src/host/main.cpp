@@ -82,6 +82,11 @@ int main(int argc, char** argv) {
       ->default_str("lcm");
   t->add_option("--auth-key", o.key_path, "HMAC key file (mode 0600)");
   t->add_flag("--no-auth", o.no_auth, "send unauthenticated messages (sim only)");
+  t->add_option("--random-steps", o.random_steps,
+                "uniform random actions for the run's first N steps, whatever task runs; then "
+                "every policy acts from its network and trains once its pool holds a batch "
+                "(-1: each policy's own first --initial-random-steps)")
+      ->capture_default_str();
   t->add_option("--initial-random-steps", o.initial_random_steps,
                 "uniform random actions per policy before it acts (-1: the SAC config's)");
   t->add_option("--checkpoint-every", o.checkpoint_every, "steps between checkpoints")

@@ -18,6 +18,7 @@
 #include "mtrf/msg/utime.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
+#include "mtrf/sac/rng.hpp"
 #include "mtrf/sac/threads.hpp"
 
 namespace mtrf::host {
@@ -119,6 +120,7 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
           : sac::load_sac_config(o_.sac_config, family_->obs_dim(), family_->act_dim());
   sac.seed = o_.seed;
   if (o_.initial_random_steps >= 0) sac.initial_random_steps = o_.initial_random_steps;
+  if (o_.random_steps >= 0) sac.initial_random_steps = 0;
   if (o_.replay_capacity > 0) sac.replay_capacity = o_.replay_capacity;
   policies_ = std::make_unique<Policies>(*schedule_, folder_, sac, RndConfig{});
   if (auto latest = folder_.latest_checkpoint()) {
@@ -403,10 +405,17 @@ void Trainer::step(RobotRun& r) {
   step_end_ = end;
 }
 
-// The running slot's action for r.obs, sent.
+// The running slot's action for r.obs, sent. During the run's random steps (random_steps) a
+// uniform random action, from a stream that depends only on the seed and the step (a resumed
+// run draws what an uninterrupted one would).
 void Trainer::act(RobotRun& r) {
   const PolicySlot& slot = schedule_->slots()[static_cast<std::size_t>(r.slot)];
-  policies_->learner(r.slot).act(r.f, r.a);
+  if (state_.env_steps < o_.random_steps) {
+    sac::Rng rng(o_.seed * 0x9E37'79B9'7F4A'7C15ULL + static_cast<std::uint64_t>(state_.env_steps));
+    for (float& x : r.a) x = rng.uniform(-1.0f, 1.0f);
+  } else {
+    policies_->learner(r.slot).act(r.f, r.a);
+  }
   r.env->send_action(r.obs, family_->action(slot.action_task, r.obs, r.a, r.phase_step));
   r.answered = true;
 }
