@@ -180,8 +180,8 @@ double stack_only_per_s(const host::TaskFamily& family, const robot::Description
 }
 
 struct Training {
-  double steps_per_s = NAN, updates_per_step = NAN, robot_ms = NAN, update_ms = NAN,
-         other_ms = NAN, checkpoint_ms = NAN, eval_s_per_pass = NAN;
+  double steps_per_s = NAN, updates_per_step = NAN, robot_ms = NAN, update_ms = NAN, other_ms = NAN,
+         checkpoint_ms = NAN, eval_s_per_pass = NAN;
 };
 
 // host::train, MTRF, the released SAC settings; the figures from its summary lines.
@@ -258,8 +258,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   sac::set_num_threads(1);
-  const fs::path work = fs::temp_directory_path() / ("mtrf_training_throughput_" +
-                                                     std::to_string(getpid()));
+  const fs::path work =
+      fs::temp_directory_path() / ("mtrf_training_throughput_" + std::to_string(getpid()));
   fs::create_directories(work);
   std::stringstream list(families);
   for (std::string name; std::getline(list, name, ',');) {
@@ -273,8 +273,8 @@ int main(int argc, char** argv) {
       std::vector<double> update_rates, stack_rates, ratios;
       std::vector<Training> runs;
       for (int rep = 0; rep < repeats; ++rep) {
-        const fs::path logs = work / (name + (in_process ? "_in_process_" : "_processes_") +
-                                      std::to_string(rep));
+        const fs::path logs =
+            work / (name + (in_process ? "_in_process_" : "_processes_") + std::to_string(rep));
         fs::create_directories(logs);
         update_rates.push_back(update_only_per_s(*family, updates));
         host::RobotEnvConfig env;

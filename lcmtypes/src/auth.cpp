@@ -71,8 +71,8 @@ AuthKey AuthKey::load(const std::string& path) {
   KeyFile file;
   file.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (file.fd < 0) {
-    throw std::runtime_error(path + ": cannot open the authentication key: " +
-                             std::strerror(errno));
+    throw std::runtime_error(path +
+                             ": cannot open the authentication key: " + std::strerror(errno));
   }
   struct stat st {};
   if (::fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode))
@@ -97,8 +97,8 @@ AuthKey AuthKey::load(const std::string& path) {
     const ssize_t r = ::read(file.fd, file.bytes.data() + n, file.bytes.size() - n);
     if (r < 0 && errno == EINTR) continue;
     if (r < 0) {
-      throw std::runtime_error(path + ": cannot read the authentication key: " +
-                               std::strerror(errno));
+      throw std::runtime_error(path +
+                               ": cannot read the authentication key: " + std::strerror(errno));
     }
     if (r == 0) break;
     n += static_cast<std::size_t>(r);
@@ -136,7 +136,9 @@ AuthKey& AuthKey::operator=(AuthKey&& other) noexcept {
   return *this;
 }
 
-AuthKey::~AuthKey() { wipe(); }
+AuthKey::~AuthKey() {
+  wipe();
+}
 
 void AuthKey::wipe() noexcept {
   OPENSSL_cleanse(secret_.data(), secret_.size());

@@ -4,11 +4,12 @@
 //
 // Per control period (plant.hpp): take the controller's command frames from the shared-memory
 // buses, let the virtual motor firmware turn them into joint torques, step MuJoCo, answer with
-// reply frames. Publishes the poses of the object (body id 0) and, in scenes that have one, the drawer (body
-// id 1) on <robot>/MOCAP at the mocap rate (noise, latency, dropouts; mocap_bodies.hpp), and its
-// whole MuJoCo state on <robot>/SIM_STATE at the policy rate (evaluation's start states).
-// Lockstep: waits for each cycle's commands (deterministic; the controller sets the pace).
-// Realtime: paced by the wall clock; missing commands are simply missing.
+// reply frames. Publishes the poses of the object (body id 0) and, in scenes that have one, the
+// drawer (body id 1) on <robot>/MOCAP at the mocap rate (noise, latency, dropouts;
+// mocap_bodies.hpp), and its whole MuJoCo state on <robot>/SIM_STATE at the policy rate
+// (evaluation's start states). Lockstep: waits for each cycle's commands (deterministic; the
+// controller sets the pace). Realtime: paced by the wall clock; missing commands are simply
+// missing.
 
 #include <algorithm>
 #include <atomic>

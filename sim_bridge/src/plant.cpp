@@ -46,9 +46,8 @@ Plant::Plant(const robot::Description& d, const hw::Layout& layout, const std::s
       sim_(scene_path, d),
       firmware_(layout, firmware_buses_, firmware_config(d)),
       commands_(layout, faulty_ptrs_, firmware_, sim_),
-      schedule_(config.faults_path.empty()
-                    ? FaultSchedule::from_string("faults: []", "(none)")
-                    : FaultSchedule::load(config.faults_path)),
+      schedule_(config.faults_path.empty() ? FaultSchedule::from_string("faults: []", "(none)")
+                                           : FaultSchedule::load(config.faults_path)),
       mocap_(sim_, config.mocap, config.seed),
       message_layout_(robot::to_message_layout(d)),
       mocap_channel_(msg::channel(d.id, msg::kChannelMocap)),
@@ -67,7 +66,9 @@ Plant::Plant(const robot::Description& d, const hw::Layout& layout, const std::s
   sim_command_subscription_->setQueueCapacity(64);
 }
 
-Plant::~Plant() { lcm_->unsubscribe(sim_command_subscription_); }
+Plant::~Plant() {
+  lcm_->unsubscribe(sim_command_subscription_);
+}
 
 // Validated, then applied; refusals are counted and said once each.
 void Plant::on_sim_command(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {

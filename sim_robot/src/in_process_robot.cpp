@@ -98,17 +98,16 @@ InProcessRobot::InProcessRobot(robot::Description d, lcm::LCM& host_lcm, InProce
   for (std::string_view name : {msg::kChannelObservation, msg::kChannelControllerStatus,
                                 msg::kChannelMocap, msg::kChannelSimState})
     stack_lcm_.subscribe(channel(d_, name), &InProcessRobot::to_host, this);
-  for (std::string_view name : {msg::kChannelAction, msg::kChannelCommand,
-                                msg::kChannelSimCommand})
+  for (std::string_view name : {msg::kChannelAction, msg::kChannelCommand, msg::kChannelSimCommand})
     host_side_subscriptions_.push_back(
         host_lcm_->subscribe(channel(d_, name), &InProcessRobot::to_stack, this));
   if (mirror_lcm_) {
-    for (std::string_view name : {msg::kChannelObservation, msg::kChannelState,
-                                  msg::kChannelControllerStatus, msg::kChannelSafetyEvent,
-                                  msg::kChannelMocap, msg::kChannelSimState})
+    for (std::string_view name :
+         {msg::kChannelObservation, msg::kChannelState, msg::kChannelControllerStatus,
+          msg::kChannelSafetyEvent, msg::kChannelMocap, msg::kChannelSimState})
       stack_lcm_.subscribe(channel(d_, name), &InProcessRobot::to_mirror, this);
-    host_side_subscriptions_.push_back(host_lcm_->subscribe(
-        channel(d_, msg::kChannelTraining), &InProcessRobot::to_mirror, this));
+    host_side_subscriptions_.push_back(
+        host_lcm_->subscribe(channel(d_, msg::kChannelTraining), &InProcessRobot::to_mirror, this));
   }
   std::fprintf(stderr, "sim_robot: %s in process on %s, %zu joints, lockstep%s\n", d_.id.c_str(),
                config_.scene_path.c_str(), d_.joints.size(),

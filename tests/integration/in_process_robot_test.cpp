@@ -85,8 +85,8 @@ TEST(InProcessRobot, JointTrajectoriesBitIdenticalToTheThreeProcessLockstepStack
 
   std::vector<std::vector<double>> processes;
   {
-    testing::Process sim({MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene", scene,
-                          "--lockstep", "--seed", "7", "--lcm-url", testing::kUrl},
+    testing::Process sim({MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene", scene, "--lockstep",
+                          "--seed", "7", "--lcm-url", testing::kUrl},
                          testing::log_path("inproc_sim"));
     testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", d.source_path, "--bus", "shm",
                            "--lockstep", "--no-auth", "--lcm-url", testing::kUrl},
@@ -161,11 +161,28 @@ std::string file_bytes(const fs::path& p) {
 
 int train_in_process(const fs::path& run, const std::string& log_name,
                      std::vector<std::string> random = {"--initial-random-steps", "50"}) {
-  std::vector<std::string> argv = {MTRF_HOST_LEARNER, "train", "--family", "pincer", "--method",
-                                   "mtrf", "--run-dir", run.string(), "--steps", "300", "--seed",
-                                   "5", "--checkpoint-every", "300", "--summary-every", "100",
-                                   "--no-auth", "--lcm-url", testing::kUrl, "--stack",
-                                   "in-process", "--sac-config",
+  std::vector<std::string> argv = {MTRF_HOST_LEARNER,
+                                   "train",
+                                   "--family",
+                                   "pincer",
+                                   "--method",
+                                   "mtrf",
+                                   "--run-dir",
+                                   run.string(),
+                                   "--steps",
+                                   "300",
+                                   "--seed",
+                                   "5",
+                                   "--checkpoint-every",
+                                   "300",
+                                   "--summary-every",
+                                   "100",
+                                   "--no-auth",
+                                   "--lcm-url",
+                                   testing::kUrl,
+                                   "--stack",
+                                   "in-process",
+                                   "--sac-config",
                                    kRoot + "/tests/integration/fixtures/small_sac.yaml"};
   argv.insert(argv.end(), random.begin(), random.end());
   testing::Process host(argv, testing::log_path(log_name));
@@ -236,7 +253,8 @@ std::vector<double> updates_per_step(const fs::path& run) {
 // (--initial-random-steps 1000) would hold it back for the whole 300-step run.
 TEST(InProcessRobot, RunLevelRandomStepsLetAPolicyTrainFromItsFirstBatch) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
-  const fs::path own = testing::fresh_run_dir("inproc_own"), run = testing::fresh_run_dir("inproc_run");
+  const fs::path own = testing::fresh_run_dir("inproc_own"),
+                 run = testing::fresh_run_dir("inproc_run");
   ASSERT_EQ(train_in_process(own, "inproc_own", {"--initial-random-steps", "1000"}), 0);
   ASSERT_EQ(train_in_process(run, "inproc_run",
                              {"--initial-random-steps", "1000", "--random-steps", "50"}),

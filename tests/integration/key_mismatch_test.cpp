@@ -49,16 +49,14 @@ host::RobotEnvConfig config(const robot::Description& d, msg::AuthKey key) {
 std::pair<double, std::string> diagnosis(const robot::Description& d, msg::AuthKey key) {
   host::RobotEnv env(robot::to_message_layout(d), config(d, std::move(key)));
   env.wait_until(
-      [&] { return env.status() && env.status()->mode == controller_status_t::MODE_IDLE; },
-      "IDLE");
+      [&] { return env.status() && env.status()->mode == controller_status_t::MODE_IDLE; }, "IDLE");
   const auto t0 = std::chrono::steady_clock::now();
   try {
     env.start_session(msg::utime_now() / 1'000'000);
   } catch (const host::RobotError& e) {
     EXPECT_EQ(e.kind(), host::RobotError::Kind::Auth) << e.what();
     EXPECT_EQ(env.status()->mode, controller_status_t::MODE_IDLE);
-    return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-            e.what()};
+    return {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), e.what()};
   }
   return {-1.0, ""};
 }
@@ -68,12 +66,12 @@ TEST(KeyMismatch, TheHostSaysWrongKeyWithinASecondAndARightKeyStillStarts) {
   const std::string root = MTRF_SOURCE_DIR;
   const robot::Description d = robot::load_description(root + "/config/robots/pincer.yaml");
   const fs::path key_a = write_key("mtrf_key_a", 'a'), key_b = write_key("mtrf_key_b", 'b');
-  testing::Process sim({MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene",
-                        root + "/models/scenes/pincer_drawer.xml", "--lockstep", "--lcm-url",
-                        testing::kUrl},
-                       testing::log_path("key_sim"));
-  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", d.source_path, "--bus", "shm",
-                         "--lockstep", "--auth-key", key_a.string(), "--lcm-url", testing::kUrl},
+  testing::Process sim(
+      {MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene",
+       root + "/models/scenes/pincer_drawer.xml", "--lockstep", "--lcm-url", testing::kUrl},
+      testing::log_path("key_sim"));
+  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", d.source_path, "--bus", "shm", "--lockstep",
+                         "--auth-key", key_a.string(), "--lcm-url", testing::kUrl},
                         testing::log_path("key_ctrl"));
 
   const auto [wrong_s, wrong] = diagnosis(d, msg::AuthKey::load(key_b.string()));

@@ -90,7 +90,8 @@ class PincerStack {
               testing::log_path("pincer_cycle_ctrl")),
         monitor_(description_),
         env_(robot::to_message_layout(description_),
-             host::RobotEnvConfig{description_.id, testing::kUrl, msg::AuthKey::disabled(), 10s, {}, {}}) {}
+             host::RobotEnvConfig{
+                 description_.id, testing::kUrl, msg::AuthKey::disabled(), 10s, {}, {}}) {}
   ~PincerStack() {
     ctrl_.signal(SIGTERM);
     ctrl_.wait_exit(5s);

@@ -36,8 +36,7 @@ RobotEnv::RobotEnv(msg::Layout layout, RobotEnvConfig config)
   lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelSimState), &RobotEnv::on_sim_state,
                  this)
       ->setQueueCapacity(1);
-  if (config_.local_robot)
-    local_ = config_.local_robot(lcm_, config_.robot_id, config_.local_spec);
+  if (config_.local_robot) local_ = config_.local_robot(lcm_, config_.robot_id, config_.local_spec);
 }
 
 // An in-memory LCM delivers only when it is handled: handling it right after the publish hands
@@ -158,12 +157,14 @@ void RobotEnv::start_session(int64_t session_id) {
         if (status_ && status_->mode == controller_status_t::MODE_RUNNING &&
             status_->session_id == session_)
           return true;
-        if (bad_tags_ - bad_tags_before >= sent && std::chrono::steady_clock::now() > diagnose_from) {
+        if (bad_tags_ - bad_tags_before >= sent &&
+            std::chrono::steady_clock::now() > diagnose_from) {
           throw RobotError(
               RobotError::Kind::Auth,
               "the controller of robot '" + config_.robot_id + "' refuses our tags: wrong key? (" +
-                  std::to_string(bad_tags_ - bad_tags_before) + " refused for a bad tag since our " +
-                  std::to_string(sent) + " start_session; this host " +
+                  std::to_string(bad_tags_ - bad_tags_before) +
+                  " refused for a bad tag since our " + std::to_string(sent) +
+                  " start_session; this host " +
                   (config_.key.enabled() ? "signs with its key" : "sends unsigned (--no-auth)") +
                   ", the controller has authentication " +
                   (status_->auth_enabled != 0 ? "on" : "off") + ")");

@@ -74,8 +74,8 @@ struct RobotEnvConfig {
   std::string lcm_url;  // "": LCM_DEFAULT_URL or LCM's default; ignored with local_robot
   msg::AuthKey key = msg::AuthKey::disabled();
   std::chrono::milliseconds timeout{10'000};  // longest wait for a status or an observation
-  LocalRobotFactory local_robot;  // set: the robot is in this process (LCM "memq://")
-  LocalRobotSpec local_spec;      // what local_robot simulates
+  LocalRobotFactory local_robot;              // set: the robot is in this process (LCM "memq://")
+  LocalRobotSpec local_spec;                  // what local_robot simulates
 };
 
 class RobotEnv {

@@ -37,7 +37,7 @@ struct RobotRun {
   bool answered = false;  // r.a was sent in answer to r.obs
   TaskState state;
   std::vector<float> f, f_next, a, a_probe;
-  int owed_slot = -1;     // the slot whose stored transition's updates are still to run
+  int owed_slot = -1;  // the slot whose stored transition's updates are still to run
 };
 
 // Where a step's wall time goes (summed between summaries): waiting for the robot's next
@@ -232,8 +232,9 @@ int Trainer::run() {
       stderr,
       "train: done: %lld steps (%lld in %.0f s here: %.1f steps/s), %lld resets used, %lld "
       "transitions learned, %lld skipped\n",
-      static_cast<long long>(state_.env_steps), static_cast<long long>(state_.env_steps - first_step),
-      seconds, seconds > 0 ? static_cast<double>(state_.env_steps - first_step) / seconds : 0.0,
+      static_cast<long long>(state_.env_steps),
+      static_cast<long long>(state_.env_steps - first_step), seconds,
+      seconds > 0 ? static_cast<double>(state_.env_steps - first_step) / seconds : 0.0,
       static_cast<long long>(state_.resets_used),
       static_cast<long long>(state_.learned_transitions),
       static_cast<long long>(state_.skipped_transitions));
