@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(mtrf VERSION 0.1.0 LANGUAGES C CXX)
 
-# Reset-free multi-task RL stack for a dexterous hand-arm robot. Layout: ../shared/DESIGN.md §2.
+# Reset-free multi-task RL stack for a dexterous hand-arm robot. Layout: docs/design.md §2.
 # Dependencies flow one way:
 #   robot_description, lcmtypes, hw, safety  ->  rt_controller, sim_bridge  ->  sim_robot  ;
 #   lcmtypes -> host_learner (library)  ;  host_learner (program) -> sim_robot

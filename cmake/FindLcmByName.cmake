@@ -1,5 +1,5 @@
 # LCM 1.3.1 on Debian ships a pkg-config file that needs glib's dev files; we link the library by
-# name instead (DESIGN.md §3) and expose it as the imported target lcm::lcm.
+# name instead (docs/design.md §3) and expose it as the imported target lcm::lcm.
 find_library(LCM_LIBRARY NAMES lcm REQUIRED)
 find_path(LCM_INCLUDE_DIR NAMES lcm/lcm-cpp.hpp REQUIRED)
 find_program(LCM_GEN_EXECUTABLE NAMES lcm-gen REQUIRED)

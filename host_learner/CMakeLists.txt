@@ -1,4 +1,4 @@
-# host_learner: the learning host (../shared/DESIGN.md §9). See README.md in this folder.
+# host_learner: the learning host (docs/design.md §9). See README.md in this folder.
 
 # mtrf::sac — the SAC engine: networks, losses, Adam, replay buffer, checkpoints, acting snapshot.
 # Depends only on Eigen, yaml-cpp (config) and, when found, OpenMP (Eigen's two-thread GEMM).

@@ -1,4 +1,4 @@
-# rt_controller: the hard real-time joint controller (DESIGN.md §4, §6). The header-only
+# rt_controller: the hard real-time joint controller (docs/design.md §4, §6). The header-only
 # jerk-limited trajectory limiter lives in include/mtrf/rt_controller/limiter.hpp.
 add_library(mtrf_rt_controller
   src/comms.cpp

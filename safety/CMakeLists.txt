@@ -1,4 +1,4 @@
-# safety: modes, fault codes, limits and watchdogs (DESIGN.md §6). Knows nothing of the other
+# safety: modes, fault codes, limits and watchdogs (docs/design.md §6). Knows nothing of the other
 # components: the controller fills these types from the robot description.
 add_library(mtrf_safety
   src/types.cpp

@@ -1,4 +1,4 @@
-# sim_bridge: MuJoCo plays the robot (DESIGN.md §8). The virtual motor firmware implements the motor
+# sim_bridge: MuJoCo plays the robot (docs/design.md §8). The virtual motor firmware implements the motor
 # side of docs/can_protocol.md on any hw::Bus; Simulation drives a MuJoCo scene with it.
 add_library(mtrf_sim_bridge
   src/fault_schedule.cpp

@@ -25,7 +25,7 @@ rates:
   mocap_hz: 100
   task_phase_steps: 100
 
-# One CAN FD bus: 4 joints would not fit a classic 1 Mbit/s bus at 1 kHz (DESIGN.md §7).
+# One CAN FD bus: 4 joints would not fit a classic 1 Mbit/s bus at 1 kHz (docs/design.md §7).
 buses:
   - name: pincer
     interface: can0

@@ -35,7 +35,7 @@
       <motor ctrllimited="true" gear="1"/>
     </default>
     <default class="dhs_hand">
-      <!-- Smart-servo joints (D'Hand / ROBEL class, DESIGN.md §10): gearbox reflected inertia
+      <!-- Smart-servo joints (D'Hand / ROBEL class, docs/design.md §10): gearbox reflected inertia
            and friction dominate the tiny link inertias, which keeps 1 ms steps stable.
            solreflimit 5 ms (default 20 ms): the range is a stiff mechanical stop, so a limp
            finger falling onto it stops inside the hard range (docs/models.md "Joint stops"). -->
@@ -66,7 +66,7 @@
       <!-- Joint offsets (pos / euler as URDF origin xyz / rpy) follow the published Sawyer URDF
            kinematics (sawyer_description), so the Intera "neutral" home pose of the YAML puts
            the hand palm-down in front of the robot as on the real arm. Masses are rounded
-           published link masses (DESIGN.md §10 for ranges and efforts); moving links 17.0 kg,
+           published link masses (docs/design.md §10 for ranges and efforts); moving links 17.0 kg,
            with the base 19.0 kg (Sawyer datasheet: 19 kg). Geoms are capsules between joint
            origins, so inertias follow from the masses. -->
       <body name="arm_l0" pos="0 0 0.2">

@@ -1,4 +1,4 @@
-// rt_controller: the hard real-time joint controller process (DESIGN.md §4, §6).
+// rt_controller: the hard real-time joint controller process (docs/design.md §4, §6).
 //
 //   rt_controller --robot config/robots/dhand_sawyer.yaml --check-config
 //   rt_controller --robot FILE --bus socketcan --auth-key /etc/mtrf/key --require-rt   (robot)

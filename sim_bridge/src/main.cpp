@@ -1,4 +1,4 @@
-// sim_bridge: MuJoCo plays the robot for the unchanged rt_controller (DESIGN.md §8).
+// sim_bridge: MuJoCo plays the robot for the unchanged rt_controller (docs/design.md §8).
 //
 //   sim_bridge --robot config/robots/dhand_sawyer.yaml --scene models/scenes/valve.xml --lockstep
 //

@@ -1,5 +1,5 @@
 // sim_render: offscreen film strips and videos of a run, afterwards, from its LCM log
-// (DESIGN.md §8). Replays <robot>/STATE (joint positions) and <robot>/MOCAP (object pose) into
+// (docs/design.md §8). Replays <robot>/STATE (joint positions) and <robot>/MOCAP (object pose) into
 // the scene, renders from the scene's camera `scene_camera` with MuJoCo's OpenGL renderer
 // (GLFW, an invisible window; on a headless machine run it under xvfb-run), and writes
 //   <out>/frame_NNNN.ppm   one frame every --every seconds of the log

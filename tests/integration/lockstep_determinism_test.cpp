@@ -1,4 +1,4 @@
-// Lockstep is deterministic (DESIGN.md §4): the same scene, seed and host actions give
+// Lockstep is deterministic (docs/design.md §4): the same scene, seed and host actions give
 // bit-identical joint trajectories, run after run. Two fresh sim_bridge + rt_controller pairs are
 // driven by the same scripted host (actions computed from the observed joint positions only) and
 // their observed q and qd are compared exactly, step by step.

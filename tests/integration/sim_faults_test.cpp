@@ -1,4 +1,4 @@
-// Fault injection end to end (DESIGN.md §8, docs/safety.md): sim_bridge injects each fault on
+// Fault injection end to end (docs/design.md §8, docs/safety.md): sim_bridge injects each fault on
 // SIM_COMMAND, the unchanged rt_controller must react as docs/safety.md says, within its deadline,
 // and recover through the documented path (clear the cause, reset_fault -> IDLE). Real processes,
 // lockstep over the shared-memory buses, host over UDP multicast in a private namespace.
@@ -45,7 +45,7 @@ class SimFaults : public ::testing::Test {
   }
   void TearDown() override {
     if (!host) return;
-    // No fault may make the robot exceed a limit (DESIGN.md §6): the measured torque stays
+    // No fault may make the robot exceed a limit (docs/design.md §6): the measured torque stays
     // within each joint's torque limit and the measured position within its hard range (1 mrad
     // of MuJoCo joint-limit compliance allowed), in every STATE the controller published.
     EXPECT_GT(host->states, 0) << host->state_rejected;

@@ -1,7 +1,7 @@
 // Sim-in-the-loop end to end, real processes over real transports: sim_bridge (MuJoCo + virtual
 // motor firmware) and rt_controller (unchanged) meet on the shared-memory buses in lockstep; this
 // test is the host, over real UDP multicast inside a private network namespace (CTest runs it
-// through scripts/netns-run). It checks the behaviours DESIGN.md §4 and §6 promise a host, with
+// through scripts/netns-run). It checks the behaviours docs/design.md §4 and §6 promise a host, with
 // deadlines, and that a killed sim_bridge faults the controller.
 
 #include <chrono>

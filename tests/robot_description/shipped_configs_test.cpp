@@ -1,4 +1,4 @@
-// The robot files shipped in config/robots/ load and carry the figures DESIGN.md §4, §6, §7 and
+// The robot files shipped in config/robots/ load and carry the figures docs/design.md §4, §6, §7 and
 // §10 give.
 #include <numbers>
 #include <set>
@@ -28,7 +28,7 @@ TEST(DhandSawyerConfig, HasSevenArmAndSixteenHandJoints) {
 }
 
 TEST(DhandSawyerConfig, ArmJointsCarryTheSawyerRangesVelocitiesAndEfforts) {
-  // DESIGN.md §10 (Sawyer URDF and SDK): {min, max, velocity, effort} for j0..j6.
+  // docs/design.md §10 (Sawyer URDF and SDK): {min, max, velocity, effort} for j0..j6.
   const double expected[7][4] = {{-3.05, 3.05, 1.74, 80}, {-3.81, 2.27, 1.33, 80},
                                  {-3.04, 3.04, 1.96, 40}, {-3.04, 3.04, 1.96, 40},
                                  {-2.98, 2.98, 3.49, 9},  {-2.98, 2.98, 3.49, 9},

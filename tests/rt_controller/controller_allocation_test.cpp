@@ -1,4 +1,4 @@
-// The RT thread allocates nothing (DESIGN.md §6): 10 000 controller cycles in RUNNING with a new
+// The RT thread allocates nothing (docs/design.md §6): 10 000 controller cycles in RUNNING with a new
 // target every cycle (a limiter re-plan each time), soft clamps, torque clamps and events, on
 // the loopback bus, make zero heap allocations on the calling thread.
 

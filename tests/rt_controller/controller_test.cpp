@@ -1,5 +1,5 @@
 // The RT core end to end on the loopback bus with the virtual motor firmware and a simple plant
-// (loopback_rig.hpp). Each test states a behaviour of DESIGN.md §6 / docs/safety.md and checks
+// (loopback_rig.hpp). Each test states a behaviour of docs/design.md §6 / docs/safety.md and checks
 // its deadline in control cycles (1 ms).
 
 #include "mtrf/rt_controller/controller.hpp"

@@ -1,4 +1,4 @@
-# Tests of sim_bridge/ and of the MuJoCo models it runs (DESIGN.md §8, issue 5).
+# Tests of sim_bridge/ and of the MuJoCo models it runs (docs/design.md §8, issue 5).
 
 # --- models (issue 5, "Models"): models/, docs/models.md -----------------------------------------
 # Every MJCF under models/ loads warning-free in MuJoCo 2.2.2, agrees with config/robots/*.yaml and

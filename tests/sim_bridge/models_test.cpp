@@ -2,9 +2,9 @@
 // model loads without a message or warning, the robot models agree with the robot YAML files
 // (joint names, ranges, one torque motor per joint with ctrlrange = +-torque_Nm), the end
 // effector's home position is inside the YAML workspace box, and every scene survives 10 s of
-// passive physics at the 1 ms step (DESIGN.md §4) without warnings or NaN with the object kept
+// passive physics at the 1 ms step (docs/design.md §4) without warnings or NaN with the object kept
 // inside the arena, whether the robot is held by gravity compensation or collapses limp (the
-// motor watchdog's zero-torque state, DESIGN.md §6).
+// motor watchdog's zero-torque state, docs/design.md §6).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -29,7 +29,7 @@ using mtrf::test::ModelPtr;
 
 constexpr double kRangeTolerance_rad = 1e-9;
 constexpr double kTorqueTolerance_Nm = 1e-9;
-constexpr double kTimestep_s = 0.001;         // DESIGN.md §4: 1 ms physics step
+constexpr double kTimestep_s = 0.001;         // docs/design.md §4: 1 ms physics step
 constexpr double kPassiveDuration_s = 10.0;   // issue 5: 10 s of passive physics
 constexpr double kHoldDrift_m = 0.005;        // gravity-compensated end effector may drift this far
 constexpr double kObjectRestDrift_m = 0.01;   // an object at rest on the table may creep this far
@@ -203,7 +203,7 @@ TEST_P(RobotModelTest, HoldsHomeForTenSecondsUnderGravityCompensation) {
   EXPECT_LT(distance(site_position(*model_, *data_, desc_.ee_site), ee_home), kHoldDrift_m);
 }
 
-// The controller's joint PD (DESIGN.md §6: tau = kp (q* - q) - kd qd + tau_ff, gravity as tau_ff,
+// The controller's joint PD (docs/design.md §6: tau = kp (q* - q) - kd qd + tau_ff, gravity as tau_ff,
 // torque clamped) with the YAML gains must be stable on this model at the 1 kHz control rate:
 // from 0.1 rad off home on every joint, every joint settles back within 3 s.
 TEST_P(RobotModelTest, YamlJointPdGainsSettleEveryJointFromAPerturbedStart) {
@@ -496,7 +496,7 @@ TEST(PincerDrawerScene, TheFenceAndTheDrawerFrameStopTheBlockButNotThePincer) {
   EXPECT_LE(data->qpos[adr + 1], 0.38 - 0.02 + 0.002) << "the block's centre after 0.2 s";
 }
 
-// The harness itself: a MuJoCo error must be reported, not kill the test binary (DESIGN.md §3:
+// The harness itself: a MuJoCo error must be reported, not kill the test binary (docs/design.md §3:
 // the default mju_error handler calls exit()), and a warning must be seen by the checks above.
 TEST(MujocoHarness, AnEngineErrorThrowsInsteadOfExiting) {
   mtrf::test::MujocoHandlerGuard guard;

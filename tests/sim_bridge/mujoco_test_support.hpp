@@ -1,7 +1,7 @@
 // Test support for MuJoCo 2.2.2 models: error/warning handlers that never exit, RAII model/data
 // handles, and small queries on the model tree. Test-only (throws, allocates).
 //
-// Why: MuJoCo 2.2.2's default mju_error handler prints and calls exit() (DESIGN.md §3), which would
+// Why: MuJoCo 2.2.2's default mju_error handler prints and calls exit() (docs/design.md §3), which would
 // kill the whole test binary without a GoogleTest report; its warnings only print. Here errors
 // throw std::runtime_error (the engine is built with unwind tables, and the XML compiler throws
 // through it the same way) and warnings are recorded so a test can require there were none.

@@ -5,13 +5,13 @@
 # centre rests 0.045 m above the table); values marked "ours" are plausible choices.
 robot_file: config/robots/dhand_sawyer.yaml
 scene_file: models/scenes/basketball.xml
-phase_steps: 100                  # T (DESIGN.md §10)
+phase_steps: 100                  # T (docs/design.md §10)
 
 arena:
   center_m: [0.675, 0.0]          # arena interior x 0.35..1.00, y -0.45..0.45 (models/scenes/arena.xml)
   table_z_m: 0.0
 
-action:                           # the released code's 22-D mapping (DESIGN.md §10)
+action:                           # the released code's 22-D mapping (docs/design.md §10)
   max_hand_delta_rad: 0.1
   max_ee_delta_m: 0.01
   max_ee_rotation_rad: 0.03
@@ -32,7 +32,7 @@ tasks:
     box_lo: [-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 0, -1]
     box_hi: [1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 1]
     goal_xy_m: [0.0, 0.0]
-    success_radius_m: 0.10        # DESIGN.md §10; also the graph's "centred" test
+    success_radius_m: 0.10        # docs/design.md §10; also the graph's "centred" test
     reach_weight: 1.0
 
   lift:                           # pickup.py

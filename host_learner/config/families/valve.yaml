@@ -3,21 +3,21 @@
 # the arena frame (x, y from arena.center_m, z above the table), in metres; angles in radians.
 #
 # Sources: the released MTRF code (r3l/r3l_envs/inhand_env/{reposition,pickup,flipup,rotate,
-# base}.py) for weights and bonuses; DESIGN.md §10 for the evaluation thresholds; our scene
+# base}.py) for weights and bonuses; docs/design.md §10 for the evaluation thresholds; our scene
 # (models/scenes/valve.xml, docs/models.md) for positions. The released environment's table sits
 # near z = 0.72-0.75 m in its world; its heights are converted here as "height above the resting
 # valve" and added to the resting hub height of our valve (0.0145 m).
 
 robot_file: config/robots/dhand_sawyer.yaml
 scene_file: models/scenes/valve.xml
-phase_steps: 100  # T, policy steps per phase (the released code, DESIGN.md §10)
+phase_steps: 100  # T, policy steps per phase (the released code, docs/design.md §10)
 
 arena:
   center_m: [0.675, 0.0]  # arena_site centre (models/scenes/arena.xml)
   table_z_m: 0.0          # table top (docs/models.md)
 
 # The released code's 22-D mapping (about 1 cm per step in xyz, a few hundredths of a rad in
-# rotation, DESIGN.md §10); the same values as the recenter task it replaces.
+# rotation, docs/design.md §10); the same values as the recenter task it replaces.
 action:
   max_hand_delta_rad: 0.1
   max_ee_delta_m: 0.01
@@ -74,7 +74,7 @@ tasks:
              1, 1, 1, 1, 0, 0]
     goal_m: [-0.025, 0.10, 0.25]        # flipup.py target: 0.25 m above the resting valve
     wrist_upright_rad: 3.141592653589793  # palm up (wrist_roll_rad: 0 = palm down)
-    success_tolerance_rad: 0.5235987755982988  # pi/6 (DESIGN.md §10)
+    success_tolerance_rad: 0.5235987755982988  # pi/6 (docs/design.md §10)
     wrist_weight: 5.0                   # flipup.py sawyer_to_target_x_circle_distance 5.0
     xyz_weight: 2.0                     # flipup.py object_to_target_xyz_distance 2.0
     bonus_tolerance_rad: 0.2
@@ -95,7 +95,7 @@ tasks:
     goal_m: [-0.025, 0.10, 0.25]         # rotate.py target (0.72, 0.15, 1.0): same as flip-up
     goal_angle_rad: 3.141592653589793    # reorient.py fixed target yaw pi
     symmetry_rad: 2.0943951023931953     # 120 degrees (3 prongs)
-    success_angle_rad: 0.2               # DESIGN.md §10
+    success_angle_rad: 0.2               # docs/design.md §10
     xyz_weight: 5.0                      # rotate.py weights: xyz 5, mod-120 angle 1
     angle_weight: 1.0
     small_bonus_xyz_m: 0.1

@@ -1,4 +1,4 @@
-// host_learner: the learning host (DESIGN.md §9).
+// host_learner: the learning host (docs/design.md §9).
 //
 //   host_learner train --family pincer --method mtrf --steps 3000 --run-dir runs/r1 --no-auth
 //   host_learner graph --family valve --dot

@@ -32,7 +32,7 @@ RobotEnv::RobotEnv(msg::Layout layout, RobotEnvConfig config)
                              &RobotEnv::on_observation, this);
   obs->setQueueCapacity(4);
   lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelMocap), &RobotEnv::on_mocap, this);
-  // Latest value only (DESIGN.md §3): the newest state is the one that matters.
+  // Latest value only (docs/design.md §3): the newest state is the one that matters.
   lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelSimState), &RobotEnv::on_sim_state,
                  this)
       ->setQueueCapacity(1);

@@ -1,5 +1,5 @@
 # TEST FIXTURE, not a robot: dhand_sawyer with all 23 joints on one classic 1 Mbit/s bus.
-# At 1 kHz this layout needs far more than the bus can carry (DESIGN.md §7: classic CAN carries
+# At 1 kHz this layout needs far more than the bus can carry (docs/design.md §7: classic CAN carries
 # about 3 joints per bus at 1 kHz), so rt_controller --check-config must refuse it.
 # Robot description: 16-joint, 4-finger D'Hand-like hand on a 7-joint Sawyer arm.
 # Schema (every key, unit and rule): docs/robot_description.md. Loaded and validated once by
@@ -7,18 +7,18 @@
 #
 # Sources:
 #  - Sawyer arm ranges, velocities and efforts: Rethink Robotics' published Sawyer URDF
-#    (sawyer_description) and Intera SDK docs, as gathered in DESIGN.md §10. Accelerations, jerks,
+#    (sawyer_description) and Intera SDK docs, as gathered in docs/design.md §10. Accelerations, jerks,
 #    torque rates, temperatures and gains are our choices (not published): acceleration ~2x the
 #    velocity limit per second, jerk 10x the acceleration, torque rate 10x the effort per second.
 #  - Arm home: the Intera SDK "neutral" pose (intera_interface Limb.move_to_neutral).
-#  - Hand: D'Hand / ROBEL practice (DESIGN.md §10): smart servos in the 1-2 N·m class, a few rad/s;
+#  - Hand: D'Hand / ROBEL practice (docs/design.md §10): smart servos in the 1-2 N·m class, a few rad/s;
 #    the 5° soft margin (0.087 rad) follows ROBEL's safety score (joints within 5° of a limit).
 #    The D'Hand model was not released: ranges are plausible human-hand-like values.
 
 name: dhand_sawyer
 id: dhand0  # LCM channel prefix: dhand0/STATE, dhand0/ACTION, ...
 
-# DESIGN.md §4.
+# docs/design.md §4.
 rates:
   control_hz: 1000
   status_hz: 100
@@ -26,7 +26,7 @@ rates:
   mocap_hz: 100
   task_phase_steps: 100
 
-# DESIGN.md §7: three CAN FD buses (1 Mbit/s arbitration, 5 Mbit/s data), one command and one
+# docs/design.md §7: three CAN FD buses (1 Mbit/s arbitration, 5 Mbit/s data), one command and one
 # reply frame per group per cycle; the controller refuses a layout above max_load.
 buses:
   - name: all
@@ -38,7 +38,7 @@ buses:
 # Bits of action_t's per-group enable mask, in this order (bit 0 = arm).
 action_groups: [arm, finger_ff, finger_mf, finger_rf, finger_th]
 
-# DESIGN.md §6. Sawyer's own command timeout is 0.2 s (DESIGN.md §10), hence action_hold_ms.
+# docs/design.md §6. Sawyer's own command timeout is 0.2 s (docs/design.md §10), hence action_hold_ms.
 watchdogs:
   action_hold_ms: 200
   action_safe_idle_ms: 2000

@@ -1,5 +1,5 @@
 #pragma once
-// A task family (DESIGN.md §1, §9; the MTRF paper's appendices A and D): K tasks learned together
+// A task family (docs/design.md §1, §9; the MTRF paper's appendices A and D): K tasks learned together
 // without resets, each with its own SAC agent and replay buffer. The family defines, per task:
 // reward, success predicate, action box and enable mask; and for the family: observation
 // features, the mapping of a policy output to an action_t, the task graph's declared edges and

@@ -1,5 +1,5 @@
 #pragma once
-// What a task family's rewards, success predicates and task-graph selection read (DESIGN.md §9):
+// What a task family's rewards, success predicates and task-graph selection read (docs/design.md §9):
 // one row of a `host_learner graph|reward --states FILE.csv` table, or one observation of the
 // robot converted to the family's arena frame. Positions are in the arena frame: x, y from the
 // arena centre, z above the table surface [m]. Orientations are XYZ Euler angles [rad].

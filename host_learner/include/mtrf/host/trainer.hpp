@@ -3,7 +3,7 @@
 // by one of the four methods (schedule.hpp). Per policy step and robot: read the next
 // observation, compute the slot's reward (task reward or RND novelty), store the transition in
 // that slot's replay buffer — unless the step is not learnable (controller not RUNNING before
-// and after, or the object pose stale: DESIGN.md §6) — end the phase every T steps (metrics, a
+// and after, or the object pose stale: docs/design.md §6) — end the phase every T steps (metrics, a
 // training_stats_t, the schedule picks the next slot from the state reached), act with the
 // running slot's policy and send the action; then, while the robot executes it, run the
 // gradient updates the stored transition earned (pipelined: the action comes from the policy

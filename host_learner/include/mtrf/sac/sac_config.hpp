@@ -1,7 +1,7 @@
 #pragma once
 // Hyperparameters of one SAC agent.
 //
-// Defaults are the released MTRF code's (softlearning fork; ../shared/DESIGN.md §10): 256x256
+// Defaults are the released MTRF code's (softlearning fork; docs/design.md §10): 256x256
 // ReLU networks, batch 256, Adam lr 3e-4 for actor, critics and temperature, gamma 0.99,
 // tau 5e-3, one gradient update per environment step, 1000 initial uniform-random steps, target
 // entropy -|A|, initial temperature 1 (log alpha = 0), 1e6 replay pool.

@@ -4,7 +4,7 @@
 // SawyerDhandInHandDodecahedronBasketPhased in basket.py (phases reposition, pickup, perturb,
 // reposition-midair = our dunk) and the phase environments it builds:
 //   recenter  reposition.py: -|palm - ball| - |ball_xy - goal_xy|; success xy < 0.1 m
-//             (DESIGN.md §10).
+//             (docs/design.md §10).
 //   lift      pickup.py: -|palm - ball| - 2|xy - goal_xy| - 2|z - goal_z|, bonus 20 (+20 within
 //             0.2 m of the goal) above a first height, 50 (+50 within 0.1 m) above a second, -2
 //             while the palm is below the table-clearance height. Success: the ball carried

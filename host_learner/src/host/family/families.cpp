@@ -61,7 +61,7 @@ std::unique_ptr<TaskFamily> make_family(const std::string& name, const std::stri
     const std::string path =
         (config_dir.empty() ? std::string(".") : config_dir) + "/" + name + ".yaml";
     std::unique_ptr<TaskFamily> family = factory(path);
-    // Reset-free training needs every task reachable from every other (DESIGN.md §9).
+    // Reset-free training needs every task reachable from every other (docs/design.md §9).
     family->graph().validate(family->name());
     return family;
   }

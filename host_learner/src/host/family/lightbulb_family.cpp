@@ -3,7 +3,7 @@
 // Sources: the released MTRF code (facebookresearch/MTRF, MTRF/r3l/r3l/r3l_envs/inhand_env/),
 // SawyerDhandInHandDodecahedronBulbPhased in bulb.py and the phase environments it builds:
 //   recenter        reposition.py: -|palm - object| - |object_xy - goal_xy|; success xy < 0.1 m
-//                   (DESIGN.md §10).
+//                   (docs/design.md §10).
 //   pickup          pickup.py: -|palm - object| - 2|xy - goal_xy| - 2|z - goal_z|, bonus 20
 //                   (+20 within 0.2 m of the goal) above a first height, 50 (+50 within 0.1 m)
 //                   above a second, -2 while the palm is below the table-clearance height.
@@ -11,7 +11,7 @@
 //                   wrist error < 0.2 rad, +1 while lifted, 50 when also within 0.075 m of the
 //                   target, -5 when dropped. The released reward also weighs the wrist's yaw error
 //                   by 5; TaskState carries only the roll, so that term is left out. Success
-//                   (DESIGN.md §10): lifted and the wrist within pi/6 of palm-up.
+//                   (docs/design.md §10): lifted and the wrist within pi/6 of palm-up.
 //   bulb_insertion  bulb.py BulbFixed: -|xy - socket_xy| - 2|z - seated_z|, +1 within 0.1 m in xy,
 //                   +10 when also within a 3-D radius, -5 when dropped; plus our upright term
 //                   (-w * tilt): our socket, unlike the released target point, only takes an

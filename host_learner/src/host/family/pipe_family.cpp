@@ -4,7 +4,7 @@
 // ships the pipe object and its pickup reward (pickup.py, ObjectType.Pipe) but no insertion,
 // removal or pipe task graph; the paper's appendix A/D text was not available to us. So:
 //   recenter  reposition.py: -|palm - object| - |object_xy - goal_xy|; success xy < 0.1 m
-//             (DESIGN.md §10, the released evaluation threshold).
+//             (docs/design.md §10, the released evaluation threshold).
 //   lift      pickup.py (pipe variant): -|palm - object| - 2|xy - goal_xy| - 2|z - goal_z|,
 //             bonuses 20 (+20 within 0.2 m of the goal) once both pipe ends clear a first height
 //             and 50 (+50 within 0.1 m) once both clear a second height, -2 while the palm is

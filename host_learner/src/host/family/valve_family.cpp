@@ -1,25 +1,25 @@
 // The valve family (valve_family.hpp). Sources of each formula:
 //   recenter  released code r3l/r3l_envs/inhand_env/reposition.py + base.py get_reward_dict:
 //             -|palm - object| - |object_xy - goal_xy| + span term (fingers toward a grasp pose,
-//             -0.03 |q_hand - pose|); success xy < 0.1 m (the released evaluation, DESIGN.md §10;
+//             -0.03 |q_hand - pose|); success xy < 0.1 m (the released evaluation, docs/design.md §10;
 //             reposition.py's own score used 0.15 m).
 //   lift      released pickup.py: -|palm - object| - 2|xy error| - 2|z error| + bonuses when the
 //             valve is above two heights (20 + 20 [near goal], 50 + 50 [nearer]) - 2 [palm too
-//             low] ("table_clear"); success: valve above the lift height (DESIGN.md §10). The
+//             low] ("table_clear"); success: valve above the lift height (docs/design.md §10). The
 //             released thresholds are prong heights; we use the hub height (no prong sites in the
 //             observation). The released option `script_motion` (arm down for 20 of 100 steps,
 //             then up) is the scripted arm here (valve.yaml tasks.lift.scripted_arm).
 //   flip_up   released flipup.py: -5 |wrist error| - 2 |object - goal| + 10 [wrist error < 0.2]
 //             + 1 [lifted] + 50 [wrist error < 0.2 and object within 0.075 m] - 5 [dropped];
-//             success: lifted and wrist within pi/6 of palm-up (DESIGN.md §10). The released code
+//             success: lifted and wrist within pi/6 of palm-up (docs/design.md §10). The released code
 //             also penalises the arm's yaw error; TaskState has only the wrist roll, so the flip-up
 //             box holds the ee rotation about y and z at 0 instead.
 //   reorient  released rotate.py (SawyerDhandInHandObjectReorientMidairFixed): -5 |object - goal|
 //             - |angle error mod 120 deg| + 10 [xyz < 0.1 and angle < 0.25] + 50 [xyz < 0.075 and
-//             angle < 0.1] - 5 [dropped]; success: angle error < 0.2 rad mod 120 deg (DESIGN.md
+//             angle < 0.1] - 5 [dropped]; success: angle error < 0.2 rad mod 120 deg (docs/design.md
 //             §10) while lifted. The valve angle is the object's XYZ Euler z: the direction of
 //             prong 0 projected on the table plane, as the released code computes it.
-//   perturb   reward 0 here: the trainer adds the RND novelty (DESIGN.md §9). Never "succeeds".
+//   perturb   reward 0 here: the trainer adds the RND novelty (docs/design.md §9). Never "succeeds".
 // Selection function: the paper's appendix D listing for the in-hand tasks (recentre until the
 // object is near the centre, then lift, flip up while the wrist is not palm-up, then reorient);
 // the paper does not say when its perturbation task runs: we run it after a successful

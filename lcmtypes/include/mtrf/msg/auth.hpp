@@ -1,5 +1,5 @@
 #pragma once
-// Message authentication for action_t and command_t (DESIGN.md §5). LCM has none: anyone on the
+// Message authentication for action_t and command_t (docs/design.md §5). LCM has none: anyone on the
 // multicast group could move the robot. Each such message carries an HMAC-SHA256 tag over its
 // LCM encoding with the tag field zeroed, keyed by a per-deployment secret read from a file that
 // only its owner may read (mode 0600). A deployment may switch authentication off explicitly

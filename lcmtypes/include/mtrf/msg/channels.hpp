@@ -1,5 +1,5 @@
 #pragma once
-// LCM channel names (DESIGN.md §5). Every channel is prefixed by the robot id so one host can
+// LCM channel names (docs/design.md §5). Every channel is prefixed by the robot id so one host can
 // drive several robots: "<robot>/<NAME>", e.g. "dhand0/ACTION".
 
 #include <string>

@@ -16,7 +16,7 @@
 
 namespace mtrf::robot {
 
-// Loop rates (DESIGN.md §4). Invariants: all > 0, control_hz % policy_hz == 0,
+// Loop rates (docs/design.md §4). Invariants: all > 0, control_hz % policy_hz == 0,
 // status_hz <= control_hz.
 struct Rates {
   int control_hz = 1000;       // RT joint loop: read, safety, limiter, PD, write
@@ -28,7 +28,7 @@ struct Rates {
 
 enum class BusProtocol { can_fd, classic };
 
-// One CAN bus (DESIGN.md §7). Invariants: for can_fd, data_bitrate_bps >= arbitration_bitrate_bps;
+// One CAN bus (docs/design.md §7). Invariants: for can_fd, data_bitrate_bps >= arbitration_bitrate_bps;
 // for classic, data_bitrate_bps == arbitration_bitrate_bps.
 struct BusSpec {
   std::string name;       // referenced by Joint::bus, e.g. "arm"
@@ -62,7 +62,7 @@ struct Limits {
   double temperature_max_C = 0.0;
 };
 
-// Joint PD gains: tau = kp (q* - q) + kd (qd* - qd) + tau_ff (DESIGN.md §6). kp > 0, kd >= 0.
+// Joint PD gains: tau = kp (q* - q) + kd (qd* - qd) + tau_ff (docs/design.md §6). kp > 0, kd >= 0.
 struct Gains {
   double kp_Nm_per_rad = 0.0;
   double kd_Nm_s_per_rad = 0.0;
@@ -84,7 +84,7 @@ struct Joint {
   Gains gains;
 };
 
-// Watchdog thresholds (DESIGN.md §6). Invariants: all > 0, action_safe_idle_ms > action_hold_ms.
+// Watchdog thresholds (docs/design.md §6). Invariants: all > 0, action_safe_idle_ms > action_hold_ms.
 struct Watchdogs {
   double action_hold_ms = 200.0;        // no valid action for this long: RUNNING -> HOLD
   double action_safe_idle_ms = 2000.0;  // ... and for this long: HOLD -> SAFE_IDLE

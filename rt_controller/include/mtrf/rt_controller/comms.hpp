@@ -1,5 +1,5 @@
 #pragma once
-// The controller's comms side (DESIGN.md §5, §6): LCM in and out, IK. Never in the RT thread.
+// The controller's comms side (docs/design.md §5, §6): LCM in and out, IK. Never in the RT thread.
 //
 // In:  <robot>/ACTION and <robot>/COMMAND through the gates (inbound.hpp); <robot>/MOCAP.
 //      ACTION's queue holds 1 message (latest value wins); COMMAND's holds 16, because a dropped

@@ -1,7 +1,7 @@
 #pragma once
 // `rt_controller --robot FILE --check-config`: everything the controller verifies before it
 // starts, printed as a report: the robot description (loader validation), the bus layout and
-// its load budget (DESIGN.md §7, refused above each bus's max_load), the safety limits.
+// its load budget (docs/design.md §7, refused above each bus's max_load), the safety limits.
 
 #include <string>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The RT core of rt_controller: one call of step_rt() is one control cycle (DESIGN.md §4, §6):
+// The RT core of rt_controller: one call of step_rt() is one control cycle (docs/design.md §4, §6):
 //
 //   read replies -> check measured state (hard limits, reply and motor watchdogs) -> apply
 //   commands -> take the newest joint targets -> soft limits -> trajectory limiter -> joint PD
@@ -61,7 +61,7 @@ struct ControllerConfig {
   int overrun_consecutive_max = 20;
   int overrun_single_max_periods = 5;
   safety::LimitRules limit_rules;
-  double safe_idle_gain_scale = 0.2;    // SAFE_IDLE: kp, kd scaled down (DESIGN.md §6: low gains)
+  double safe_idle_gain_scale = 0.2;    // SAFE_IDLE: kp, kd scaled down (docs/design.md §6: low gains)
   double homed_tolerance_rad = 0.01;    // INIT -> IDLE once every joint is this close to home
   double homed_tolerance_rad_s = 0.05;  // ... and this slow
   int startup_listen_cycles = 5;        // cycles of zero commands before ENABLE (protocol §8)

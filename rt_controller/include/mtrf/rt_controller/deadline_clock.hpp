@@ -1,5 +1,5 @@
 #pragma once
-// Absolute-deadline pacing for the realtime loop (DESIGN.md §4): sleeps with clock_nanosleep on
+// Absolute-deadline pacing for the realtime loop (docs/design.md §4): sleeps with clock_nanosleep on
 // CLOCK_MONOTONIC and TIMER_ABSTIME to each deadline, so the period never accumulates the
 // loop's own compute time. A cycle that wakes late runs at once and is reported (its lateness
 // is the caller's to judge); the deadlines it woke past are dropped, not run back to back: the

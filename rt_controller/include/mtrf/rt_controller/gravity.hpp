@@ -1,5 +1,5 @@
 #pragma once
-// Gravity feed-forward for the joint PD (DESIGN.md §6): tau_g(q) such that holding still needs
+// Gravity feed-forward for the joint PD (docs/design.md §6): tau_g(q) such that holding still needs
 // no position error. The RT thread calls it every cycle: implementations must not allocate.
 
 namespace mtrf::rt {

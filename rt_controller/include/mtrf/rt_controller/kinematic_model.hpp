@@ -1,5 +1,5 @@
 #pragma once
-// The robot's MJCF as the controller uses it: kinematics only, never physics (DESIGN.md §2, §6).
+// The robot's MJCF as the controller uses it: kinematics only, never physics (docs/design.md §2, §6).
 // One shared, read-only mjModel; each thread uses its own mjData:
 //   - Kinematics (comms thread): end-effector pose, damped-least-squares arm IK;
 //   - MujocoGravity (RT thread): gravity torques with MuJoCo's recursive Newton-Euler, computed
@@ -19,7 +19,7 @@
 namespace mtrf::rt {
 
 // Makes MuJoCo's error handler throw std::runtime_error instead of calling exit() and routes its
-// warnings to stderr (MuJoCo 2.2.2 defaults, DESIGN.md §3). Idempotent; call once at start-up.
+// warnings to stderr (MuJoCo 2.2.2 defaults, docs/design.md §3). Idempotent; call once at start-up.
 void install_mujoco_handlers();
 
 class MjcfModel {

@@ -1,4 +1,4 @@
-// Online jerk-limited, time-synchronised trajectory limiter for the RT thread (DESIGN.md §6).
+// Online jerk-limited, time-synchronised trajectory limiter for the RT thread (docs/design.md §6).
 //
 // Each cycle the caller passes the current setpoint (p, v, a), the target position and the
 // per-joint limits; update_rt() moves the setpoint one control period along a trajectory that

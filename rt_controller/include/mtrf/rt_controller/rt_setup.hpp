@@ -1,5 +1,5 @@
 #pragma once
-// Making the calling thread real-time (DESIGN.md §4): SCHED_FIFO at a priority, CPU affinity,
+// Making the calling thread real-time (docs/design.md §4): SCHED_FIFO at a priority, CPU affinity,
 // mlockall, a prefaulted stack. Set-up code (may allocate). Each step reports whether it worked
 // and why not, so the process can say so once and go on, or refuse with --require-rt.
 

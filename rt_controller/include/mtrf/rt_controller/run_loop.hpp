@@ -1,5 +1,5 @@
 #pragma once
-// The two ways the controller runs (DESIGN.md §4), with the same Controller and Comms:
+// The two ways the controller runs (docs/design.md §4), with the same Controller and Comms:
 //
 // Realtime (robot, or sim paced by the wall clock): an RT thread sleeps to absolute deadlines
 // (clock_nanosleep, CLOCK_MONOTONIC, TIMER_ABSTIME), steps the controller and pushes its timing;

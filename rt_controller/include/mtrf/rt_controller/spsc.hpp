@@ -1,6 +1,6 @@
 #pragma once
 // Lock-free single-producer/single-consumer structures between the RT thread and the comms
-// thread (DESIGN.md §6). Both are wait-free on both sides, allocate nothing after construction
+// thread (docs/design.md §6). Both are wait-free on both sides, allocate nothing after construction
 // and take no lock: the RT thread may use them every cycle.
 
 #include <array>

@@ -1,5 +1,5 @@
 #pragma once
-// Per-joint limits applied in the RT thread (DESIGN.md §6): soft position limits clamp targets,
+// Per-joint limits applied in the RT thread (docs/design.md §6): soft position limits clamp targets,
 // hard limits on measured position, velocity and temperature fault, implausible encoder jumps
 // fault, commanded torque and torque rate are clamped before the wire. Each condition is
 // reported once when it starts and once when it clears. Sizes are fixed at construction; every

@@ -1,5 +1,5 @@
 #pragma once
-// The controller mode state machine of DESIGN.md §6:
+// The controller mode state machine of docs/design.md §6:
 //
 //   INIT --homing done--> IDLE --start_session--> RUNNING --action stale--> HOLD --resume-->
 //   RUNNING HOLD --action lost--> SAFE_IDLE --start_session (new id)--> IDLE --> RUNNING any

@@ -8,7 +8,7 @@
 
 namespace mtrf::safety {
 
-// DESIGN.md §6.
+// docs/design.md §6.
 enum class Mode : int8_t {
   Init = 0,        // homing, not yet ready
   Idle = 1,        // holding, waiting for a session

@@ -1,5 +1,5 @@
 #pragma once
-// Watchdogs of DESIGN.md §6. Times are the controller's monotonic clock in ns, passed in by the
+// Watchdogs of docs/design.md §6. Times are the controller's monotonic clock in ns, passed in by the
 // caller (no clock reads here). Every *_rt function is allocation-free.
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Fault injection on the sim's end of a virtual bus (DESIGN.md §8): what a marginal cable, a
+// Fault injection on the sim's end of a virtual bus (docs/design.md §8): what a marginal cable, a
 // noisy transceiver or a bus-off does to the frames between controller and motors. Wraps any
 // hw::Bus; the firmware uses it as its bus. Frames are dropped or corrupted with a probability
 // in both directions, commands can be delayed (up to kMaxDelayed frames in flight), and bus-off

@@ -1,5 +1,5 @@
 #pragma once
-// Motion-capture emulation (DESIGN.md §8): the object's true pose turned into what a tracker
+// Motion-capture emulation (docs/design.md §8): the object's true pose turned into what a tracker
 // delivers, at the mocap rate: Gaussian position noise, a fixed latency (a sample taken at t is
 // published at t + latency), and dropouts (the tracker loses the body: valid = false).
 // Deterministic for a given seed.

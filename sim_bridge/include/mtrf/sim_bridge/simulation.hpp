@@ -15,7 +15,7 @@
 namespace mtrf::sim {
 
 // Makes MuJoCo's error handler throw and its warnings count (MuJoCo 2.2.2 calls exit() by
-// default: DESIGN.md §3). Idempotent.
+// default: docs/design.md §3). Idempotent.
 void install_mujoco_handlers();
 int64_t mujoco_warning_count();
 

@@ -1,7 +1,7 @@
 #pragma once
 // What every hand-arm family (valve, pipe, lightbulb, basketball) shares on the 7-joint arm +
 // 16-joint hand robot (config/robots/dhand_sawyer.yaml): the arena frame, the observation
-// features, the 22-D action mapping of the released MTRF code (DESIGN.md §10), the per-task action
+// features, the 22-D action mapping of the released MTRF code (docs/design.md §10), the per-task action
 // boxes and enable masks, and a scripted arm for the phases whose arm the policy does not move.
 // A derived family adds its tasks' rewards, success predicates and selection function.
 //
