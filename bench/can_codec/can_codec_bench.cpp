@@ -1,4 +1,4 @@
-// Encode + decode time of one full control cycle of the DESIGN §7 reference layout (23 joints,
+// Encode + decode time of one full control cycle of the docs/design.md §7 reference layout (23 joints,
 // three CAN FD buses, one 64-byte command and one 64-byte reply frame per bus).
 #include <vector>
 

@@ -1,4 +1,4 @@
-// DESIGN §7 reference layouts (fixtures for tests, benchmarks and docs).
+// docs/design.md §7 reference layouts (fixtures for tests, benchmarks and docs).
 #include "mtrf/hw/reference_layout.hpp"
 
 namespace mtrf::hw {
@@ -6,7 +6,7 @@ namespace {
 
 using protocol::ScaleClass;
 
-// Sawyer j0..j6 efforts 80/80/40/40/9/9/9 N·m (DESIGN §10).
+// Sawyer j0..j6 efforts 80/80/40/40/9/9/9 N·m (docs/design.md §10).
 constexpr ScaleClass kArmScale[7] = {
     ScaleClass::kArm80Nm, ScaleClass::kArm80Nm, ScaleClass::kArm40Nm, ScaleClass::kArm40Nm,
     ScaleClass::kArm9Nm,  ScaleClass::kArm9Nm,  ScaleClass::kArm9Nm};

@@ -1,4 +1,4 @@
-// Prints the bus budget of the DESIGN §7 reference layouts (the controller's --check-config prints
+// Prints the bus budget of the docs/design.md §7 reference layouts (the controller's --check-config prints
 // the same table for the robot YAML). Exit status 0 if the chosen layout passes, 1 if refused.
 //   mtrf_can_budget [--classic] [--hz N] [--max-load F]
 #include <cstdio>

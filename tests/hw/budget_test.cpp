@@ -9,7 +9,7 @@ namespace mtrf::hw {
 namespace {
 
 TEST(Budget, ClassicEightByteFrameIs135BitsWorstCase) {
-  // 111 bits unstuffed + 24 stuff bits: the ~135 us at 1 Mbit/s of DESIGN §7.
+  // 111 bits unstuffed + 24 stuff bits: the ~135 us at 1 Mbit/s of docs/design.md §7.
   const FrameBits b = worst_case_frame_bits(false, false, false, 8);
   EXPECT_EQ(b.nominal_bits, 135u);
   EXPECT_EQ(b.data_bits, 0u);

@@ -60,7 +60,7 @@ struct BudgetReport {
   std::string refusal;
 };
 
-inline constexpr double kDefaultMaxBusLoad = 0.70;  // DESIGN §7
+inline constexpr double kDefaultMaxBusLoad = 0.70;  // docs/design.md §7
 
 // One command and one reply frame per group per cycle. Precondition: control_hz > 0 and
 // 0 < max_load <= 1 (std::invalid_argument otherwise).

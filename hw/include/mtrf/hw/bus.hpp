@@ -1,5 +1,5 @@
 #pragma once
-// hw::Bus: sends and receives CAN / CAN FD frames (DESIGN §7). The controller and the simulator
+// hw::Bus: sends and receives CAN / CAN FD frames (docs/design.md §7). The controller and the simulator
 // meet only through this interface. Backends: SocketCanBus (robot), ShmBus (sim, two processes),
 // LoopbackBus (in-process tests).
 //

@@ -16,7 +16,7 @@ struct Frame {
   canfd_frame can{};
   // Wall-clock time of the frame in ns since the Unix epoch (CLOCK_REALTIME): the kernel's receive
   // timestamp (SO_TIMESTAMPNS) on SocketCAN, the sender's send time on ShmBus / LoopbackBus.
-  // Staleness is judged by the receiver's own monotonic clock, never by this field (DESIGN §4).
+  // Staleness is judged by the receiver's own monotonic clock, never by this field (docs/design.md §4).
   std::int64_t timestamp_ns = 0;
 
   bool is_fd() const noexcept { return (can.flags & CANFD_FDF) != 0; }

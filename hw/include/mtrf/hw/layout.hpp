@@ -1,7 +1,7 @@
 #pragma once
 // Which joints sit on which bus, which joints share a frame, and the frame ids of every group.
 //
-// hw knows nothing of the robot YAML (DESIGN §2): the caller maps its description onto BusSpec and
+// hw knows nothing of the robot YAML (docs/design.md §2): the caller maps its description onto BusSpec and
 // JointNode and calls make_layout() once at start-up. make_layout() validates and throws
 // std::invalid_argument with a message naming the bus or joint and the bad value; the resulting
 // Layout is immutable and is what the RT codec reads.

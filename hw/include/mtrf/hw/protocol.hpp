@@ -85,7 +85,7 @@ enum class AckStatus : std::uint8_t {
 // exact, the code -2^(n-1) is reserved and treated as out of range); unsigned fields map [0, max]
 // to [0, 2^n-1]. Each node is configured with one class; both ends must agree.
 enum class ScaleClass : std::uint8_t {
-  kArm80Nm = 0,  // Sawyer j0, j1 (80 N·m, DESIGN §10)
+  kArm80Nm = 0,  // Sawyer j0, j1 (80 N·m, docs/design.md §10)
   kArm40Nm = 1,  // Sawyer j2, j3 (40 N·m)
   kArm9Nm = 2,   // Sawyer j4..j6 (9 N·m)
   kFinger = 3,   // D'Hand finger joints (small servos)

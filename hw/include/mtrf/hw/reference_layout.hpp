@@ -1,5 +1,5 @@
 #pragma once
-// The reference layout of DESIGN §7 for the 7-joint Sawyer arm + 16-joint D'Hand, used by tests,
+// The reference layout of docs/design.md §7 for the 7-joint Sawyer arm + 16-joint D'Hand, used by tests,
 // benchmarks and the protocol document. The robot itself is described by its YAML file; this is a
 // fixture, not a source of truth for the controller.
 

@@ -1,6 +1,6 @@
 #pragma once
 // Shared-memory virtual CAN bus between two processes (rt_controller <-> sim_bridge), carrying the
-// same frames as the real bus (DESIGN §7, §4 lockstep).
+// same frames as the real bus (docs/design.md §7, §4 lockstep).
 //
 // Both sides open the segment by name, each in its role; the first creates it. One SPSC ring per
 // direction plus a process-shared futex word per direction. Lockstep: a side sends its frames,
