@@ -1,19 +1,16 @@
-# Robot description: the planar pincer robot of the MTRF paper's appendix B (pincer + drawer
-# domain): a 3-link planar arm (shoulder, elbow, wrist, all revolute about z) carrying a
-# 2-finger pincer whose fingers are coupled to one revolute joint (opening angle of each finger).
+# Robot description: the planar pincer robot of the MTRF paper's appendix B (the 2D pincer +
+# drawer domain): a gantry that moves a parallel-jaw gripper in the table's x-y plane, with no
+# rotation (models/pincer/robot.xml). Three motors, all revolute: x_drive and y_drive turn pulleys
+# of 0.05 m/rad that move the x and y carriages; `pincer` opens the jaws, each finger 0.05 m/rad
+# outward (0 closed, 0.8 rad = 2 x 40 mm open). The robot model ties the slides to the motors by
+# joint equalities, so the end-effector site follows the motor angles.
 # Joint kinds: every joint is kind hand, commanded directly by action_t.hand_q_target in file
-# order (shoulder, elbow, wrist, opening; n_hand = 4), and the controller runs no IK. The pincer
-# family's arm action is a step of each arm joint (host_learner/config/families/pincer.yaml):
-# with the arm kind arm and a site step at a held yaw, the IK drove joints onto their stops
-# and locked them there, and runs spent tens of thousands of steps in such poses (docs/training.md
-# "Pincer", sixth round). The opening stays the last joint, in its own action group.
-# Schema: docs/robot_description.md. Ranges, limits and gains are plausible choices for a
-# tabletop planar robot with small servos (the paper gives none). The acceleration and jerk limits
-# are high enough for a policy step's 1 cm site move to happen mostly within its 100 ms (a
-# jerk-limited 0.03 rad move at 800 rad/s^3 takes ~0.1 s): random actions correlate 0.35 with
-# their own step's site motion and 0.30 with the next's. At the first values (a quarter of the
-# acceleration, a tenth of the jerk) it was 0.01 and 0.23: a move took 2-3 policy steps, and the
-# policy could not tell what its action did (the observation also carries the joint velocities).
+# order (x_drive, y_drive, pincer; n_hand = 3); the controller runs no IK. Schema:
+# docs/robot_description.md. The paper gives no hardware figures: ranges, limits and gains are
+# plausible choices for a small belt-driven stage. They are set so that a policy step's largest
+# move (host_learner/config/families/pincer.yaml: 15 mm = 0.3 rad of a drive) finishes within its
+# 100 ms: the limiter's jerk-limited profile takes about 75 ms, and the PD (near critical damping
+# on the drive's 0.002 kg m^2) follows within a few milliseconds.
 
 name: pincer
 id: pincer0
@@ -25,7 +22,7 @@ rates:
   mocap_hz: 100
   task_phase_steps: 100
 
-# One CAN FD bus: 4 joints would not fit a classic 1 Mbit/s bus at 1 kHz (docs/design.md §7).
+# One CAN FD bus, as for the arm pincer (docs/design.md §7).
 buses:
   - name: pincer
     interface: can0
@@ -33,7 +30,7 @@ buses:
     arbitration_bitrate_bps: 1000000
     data_bitrate_bps: 5000000
 
-action_groups: [arm, pincer]
+action_groups: [gantry, jaws]
 
 watchdogs:
   action_hold_ms: 200
@@ -44,10 +41,11 @@ watchdogs:
   mocap_stale_ms: 50
   motor_timeout_ms: 25
 
-# The arm moves in the world x-y plane at table height; the box is thin in z.
+# The site moves in a plane 0.035 m above the table; the box holds every place it can reach
+# (|x|, |y| <= 0.21 m at the drives' hard limits).
 workspace:
-  min_m: [-0.45, -0.45, 0.00]
-  max_m: [0.45, 0.45, 0.10]
+  min_m: [-0.25, -0.25, 0.00]
+  max_m: [0.25, 0.25, 0.10]
 
 models:
   robot_mjcf: models/pincer/robot.xml
@@ -55,101 +53,66 @@ models:
 ee_site: pincer_site
 
 joints:
-  - name: shoulder
+  - name: x_drive
     kind: hand
-    action_group: arm
+    action_group: gantry
     bus: pincer
     node_id: 1
     home_rad: 0.0
     limits:
-      # Almost two turns each way (soft range +-12.35 rad; the wire's position scale ends at
-      # +-12.5, docs/can_protocol.md): a multi-turn servo, the wrist's and pincer's cables through
-      # a slip ring. The policy sees the shoulder as sin, cos, and the arm need not unwind to
-      # reach a block. At +-6.3 rad (one turn) runs J1, J3 and L2 wound the shoulder onto its
-      # stop with the block just beyond it, a full turn back the other way (150+ policy steps
-      # at the shoulder's step); at +-2.6 and +-3.2 rad, the first rounds, blocks at the back of
-      # the arena were reachable only with every joint on a stop or the long way round
-      # (docs/training.md "Pincer").
-      position_min_rad: -12.4
-      position_max_rad: 12.4
-      soft_margin_rad: 0.05
-      velocity_rad_s: 2.0
-      acceleration_rad_s2: 32.0
-      jerk_rad_s3: 800.0
-      torque_Nm: 6.0
-      torque_rate_Nm_s: 60.0
+      # +-4.2 rad = +-0.21 m of the x carriage; the soft range (+-4.1 rad) is +-0.205 m.
+      position_min_rad: -4.2
+      position_max_rad: 4.2
+      soft_margin_rad: 0.1
+      velocity_rad_s: 8.0       # 0.4 m/s
+      acceleration_rad_s2: 400.0
+      jerk_rad_s3: 20000.0
+      torque_Nm: 3.0
+      torque_rate_Nm_s: 300.0
       temperature_max_C: 70.0
     gains:
-      kp_Nm_per_rad: 30.0
-      kd_Nm_s_per_rad: 1.0
-  - name: elbow
+      # Critically damped on the x axis' 0.0022 kg m^2 (pulley + 0.38 kg of carriages
+      # reflected through 0.05 m/rad): a drive freed from a held contact with its target
+      # 0.3 rad away peaks near 7 rad/s, inside velocity_limit's 1.5 x 8 rad/s.
+      kp_Nm_per_rad: 10.0
+      kd_Nm_s_per_rad: 0.3
+  - name: y_drive
     kind: hand
-    action_group: arm
+    action_group: gantry
     bus: pincer
     node_id: 2
-    home_rad: 1.0
+    home_rad: -3.0  # the grasp point 0.15 m toward the arena's front
     limits:
-      # Bends both ways (soft range +-2.85 rad). With the arm moved by IK it bent one way only
-      # (0.2..2.5: one IK branch, and never the straight-arm singularity, where site deltas
-      # moved nothing); with joint steps neither matters, and a block by the base collar is
-      # graspable from both sides instead of one (docs/training.md "Pincer", sixth round).
-      # Folded to 2.8 rad (the family's action range) the wrist comes within 0.063 m of the
-      # shoulder, so the pincer can point straight out at a block against the collar (0.18 m
-      # out); at +-2.5 it could not (the wrist >= 0.093 m out), and runs left such blocks
-      # alone for the rest of the run (seventh round). The links pass over each other (the
-      # robot model has no self-contact).
-      position_min_rad: -2.95
-      position_max_rad: 2.95
+      position_min_rad: -4.2
+      position_max_rad: 4.2
       soft_margin_rad: 0.1
-      velocity_rad_s: 2.5
-      acceleration_rad_s2: 40.0
-      jerk_rad_s3: 1000.0
-      torque_Nm: 4.0
-      torque_rate_Nm_s: 40.0
+      velocity_rad_s: 8.0
+      acceleration_rad_s2: 400.0
+      jerk_rad_s3: 20000.0
+      torque_Nm: 3.0
+      torque_rate_Nm_s: 300.0
       temperature_max_C: 70.0
     gains:
-      kp_Nm_per_rad: 20.0
-      kd_Nm_s_per_rad: 0.6
-  - name: wrist
-    kind: hand
-    action_group: arm
+      kp_Nm_per_rad: 10.0
+      kd_Nm_s_per_rad: 0.28
+  - name: pincer
+    kind: hand  # the jaws' opening
+    action_group: jaws
     bus: pincer
     node_id: 3
-    home_rad: -0.5
-    limits:
-      position_min_rad: -2.0
-      position_max_rad: 2.0
-      soft_margin_rad: 0.05
-      velocity_rad_s: 3.0
-      acceleration_rad_s2: 48.0
-      jerk_rad_s3: 1200.0
-      torque_Nm: 2.0
-      torque_rate_Nm_s: 20.0
-      temperature_max_C: 70.0
-    gains:
-      kp_Nm_per_rad: 8.0
-      kd_Nm_s_per_rad: 0.2
-  - name: pincer
-    kind: hand  # action_t.hand_q_target[3]: opening angle
-    action_group: pincer
-    bus: pincer
-    node_id: 4
-    home_rad: 0.4
+    home_rad: 0.6
     limits:
       position_min_rad: 0.0   # closed
-      position_max_rad: 0.8   # fully open
+      position_max_rad: 0.8   # fully open: inner faces 2 x 45 mm apart
       soft_margin_rad: 0.02
-      velocity_rad_s: 3.0
-      acceleration_rad_s2: 80.0
-      jerk_rad_s3: 2000.0
+      velocity_rad_s: 6.0
+      acceleration_rad_s2: 200.0
+      jerk_rad_s3: 10000.0
       torque_Nm: 1.0
-      torque_rate_Nm_s: 20.0
+      torque_rate_Nm_s: 50.0
       temperature_max_C: 70.0
     gains:
-      # Near critical damping (zeta 0.9 with the two fingers' 0.004 kg m^2 of armature). At
-      # kd 0.05 (zeta 0.23) a finger freed from a contact with the target 0.2-0.8 rad away
-      # overshot to 4.5+ rad/s, over velocity_limit's 1.5 x 3 rad/s: saturated random actions
-      # of the absolute opening (host_learner/config/families/pincer.yaml) faulted the
-      # controller (PincerSafety.SaturatedRandomActionsNeverFault).
+      # Near critical damping on the jaws' 0.00065 kg m^2; closed on the puck (0.4 rad) with
+      # the target at the soft minimum the motor squeezes with 1 N m: 10 N per finger.
       kp_Nm_per_rad: 3.0
-      kd_Nm_s_per_rad: 0.2
+      kd_Nm_s_per_rad: 0.08

@@ -9,6 +9,23 @@
 #include <Eigen/Dense>
 
 namespace mtrf::rt {
+namespace {
+
+// Joints that a joint equality ties to another (a mirror finger, a slide moved by a motor's
+// pulley) are placed where the equality puts them: MuJoCo's polynomial
+// q1 - q1_ref = sum_k c_k (q2 - q2_ref)^k. mj_kinematics ignores equalities, and without this
+// the end-effector site of a robot whose motors drive slides would not move. RT-safe.
+void place_coupled_joints(const mjModel& m, mjData& d) noexcept {
+  for (int e = 0; e < m.neq; ++e) {
+    if (m.eq_type[e] != mjEQ_JOINT || m.eq_active[e] == 0 || m.eq_obj2id[e] < 0) continue;
+    const int q1 = m.jnt_qposadr[m.eq_obj1id[e]], q2 = m.jnt_qposadr[m.eq_obj2id[e]];
+    const mjtNum* c = m.eq_data + static_cast<std::ptrdiff_t>(e) * mjNEQDATA;
+    const double x = d.qpos[q2] - m.qpos0[q2];
+    d.qpos[q1] = m.qpos0[q1] + c[0] + x * (c[1] + x * (c[2] + x * (c[3] + x * c[4])));
+  }
+}
+
+}  // namespace
 
 void install_mujoco_handlers() {
   static std::once_flag once;
@@ -69,6 +86,7 @@ Kinematics::~Kinematics() {
 
 void Kinematics::set_q(const double* q_rad) {
   for (std::size_t j = 0; j < model_->n_joints(); ++j) data_->qpos[model_->qpos_adr(j)] = q_rad[j];
+  place_coupled_joints(*model_->model(), *data_);
   mj_kinematics(model_->model(), data_);
   mj_comPos(model_->model(), data_);
 }
@@ -169,6 +187,7 @@ MujocoGravity::~MujocoGravity() {
 void MujocoGravity::gravity_rt(const double* q_rad, double* tau_Nm) noexcept {
   const mjModel* m = model_->model();
   for (std::size_t j = 0; j < model_->n_joints(); ++j) data_->qpos[model_->qpos_adr(j)] = q_rad[j];
+  place_coupled_joints(*m, *data_);
   mj_kinematics(m, data_);
   mj_comPos(m, data_);
   // qvel = 0, qacc = 0 (flg_acc = 0): the bias force is gravity alone.

@@ -50,7 +50,7 @@ foreach(name pipe lightbulb basketball)
 endforeach()
 
 # Task graph, family registry, valve and pincer families, CSV state tables (issue 7).
-foreach(name task_graph valve_family pincer_family state_table)
+foreach(name task_graph valve_family pincer_arm_family pincer_family state_table)
   mtrf_add_gtest(host_${name}_tests SOURCES ${name}_test.cpp
                  LIBS mtrf::host mtrf::robot_description GTest::gmock LABELS unit)
 endforeach()

@@ -59,16 +59,16 @@ TEST(GraphTool, PrintsTasksAndDeclaredEdges) {
 }
 
 TEST(GraphTool, DotIsAGraphvizDigraph) {
-  const ToolRun r = run("graph --family pincer --dot");
+  const ToolRun r = run("graph --family pincer_arm --dot");
   ASSERT_EQ(r.exit_code, 0);
   ASSERT_GE(r.lines.size(), 2u);
-  EXPECT_EQ(r.lines.front(), "digraph \"pincer\" {");
+  EXPECT_EQ(r.lines.front(), "digraph \"pincer_arm\" {");
   EXPECT_EQ(r.lines.back(), "}");
   EXPECT_THAT(r.lines, ::testing::Contains("  \"pull_open\" -> \"grasp\";"));
 }
 
 TEST(GraphTool, DescribeListsTheColumnsAsACsvHeader) {
-  const ToolRun r = run("graph --family pincer --describe");
+  const ToolRun r = run("graph --family pincer_arm --describe");
   ASSERT_EQ(r.exit_code, 0);
   ASSERT_EQ(r.lines.size(), 1u);
   EXPECT_EQ(r.lines[0],
@@ -110,7 +110,7 @@ TEST(Tools, ErrorsExitWithCodeOneAndAMessage) {
   EXPECT_EQ(unknown.exit_code, 1);
   EXPECT_THAT(unknown.lines, ::testing::Contains(HasSubstr("no task family 'teapot'")));
   const ToolRun wrong_columns =
-      run("reward --family pincer --task grasp --states " + kStates, true);
+      run("reward --family pincer_arm --task grasp --states " + kStates, true);
   EXPECT_EQ(wrong_columns.exit_code, 1);
   EXPECT_THAT(wrong_columns.lines, ::testing::Contains(HasSubstr("missing column drawer_open")));
   const ToolRun no_task = run("reward --family valve --task juggle --states " + kStates, true);

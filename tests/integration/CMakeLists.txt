@@ -47,11 +47,17 @@ mtrf_add_process_test(eval_tests eval_test.cpp
 target_link_libraries(eval_tests PRIVATE mtrf::host mtrf::sac mtrf::robot_description yaml-cpp
                                          mujoco::mujoco)
 
-# The pincer-drawer cycle is solvable through the family's own definitions; saturated actions
-# never fault the pincer.
+# The paper's 2D pincer, its three gates: a scripted host completes the cycle within a phase per
+# task; a random action's step happens within its own policy step; saturated actions never fault.
 mtrf_add_process_test(pincer_cycle_tests pincer_cycle_test.cpp
+  PincerGates.ScriptedCycleStepWithinAPolicyStepSaturatedActionsSafe integration 300)
+target_link_libraries(pincer_cycle_tests PRIVATE mtrf::host mtrf::robot_description)
+
+# The arm pincer's drawer cycle is solvable through the family's own definitions; saturated actions
+# never fault the pincer.
+mtrf_add_process_test(pincer_arm_cycle_tests pincer_arm_cycle_test.cpp
   PincerCycle.ScriptedCycleAndSaturatedActionsStaySafe integration 300)
-target_link_libraries(pincer_cycle_tests PRIVATE mtrf::host mtrf::robot_description mtrf::rt_controller)
+target_link_libraries(pincer_arm_cycle_tests PRIVATE mtrf::host mtrf::robot_description mtrf::rt_controller)
 
 # Processes killed with real signals during training (issue 8).
 mtrf_add_process_test(kill_tests kill_test.cpp

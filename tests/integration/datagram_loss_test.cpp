@@ -45,8 +45,8 @@ using namespace std::chrono_literals;
 using C = controller_status_t;
 
 const std::string kRoot = MTRF_SOURCE_DIR;
-const std::string kRobotFile = kRoot + "/config/robots/pincer.yaml";
-const std::string kRobotId = "pincer0";  // the controller and the sim
+const std::string kRobotFile = kRoot + "/config/robots/pincer_arm.yaml";
+const std::string kRobotId = "pincer_arm0";  // the controller and the sim
 const std::string kHostId = "relayed0";  // the host; the relay joins the two
 constexpr int kSteps = 200;              // policy steps the host trains
 constexpr int kFaultToStep = 150;        // faults on session steps [1, 150): all seen by both ends
@@ -73,7 +73,7 @@ TEST(DatagramLoss, LockstepTrainingRidesThroughDroppedAndDuplicatedObsAndActions
   const fs::path run = testing::fresh_run_dir("dgram");
 
   testing::Process sim({MTRF_SIM_BRIDGE, "--robot", kRobotFile, "--robot-id", kRobotId, "--scene",
-                        kRoot + "/models/scenes/pincer_drawer.xml", "--lockstep", "--seed", "5",
+                        kRoot + "/models/scenes/pincer_arm_drawer.xml", "--lockstep", "--seed", "5",
                         "--lcm-url", testing::kUrl},
                        testing::log_path("dgram_sim"));
   testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", kRobotFile, "--robot-id", kRobotId, "--bus",
@@ -93,7 +93,7 @@ TEST(DatagramLoss, LockstepTrainingRidesThroughDroppedAndDuplicatedObsAndActions
   testing::Process host({MTRF_HOST_LEARNER,
                          "train",
                          "--family",
-                         "pincer",
+                         "pincer_arm",
                          "--robots",
                          kHostId,
                          "--run-dir",

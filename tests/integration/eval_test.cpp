@@ -64,10 +64,10 @@ int run_listening(testing::Host& host, std::vector<std::string> argv, const std:
 
 TEST(Evaluation, RestoresArchivedStartsSafelyAndReportsEveryRestore) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
-  const std::string robot_file = kRoot + "/config/robots/pincer.yaml";
-  const std::string scene = kRoot + "/models/scenes/pincer_drawer.xml";
+  const std::string robot_file = kRoot + "/config/robots/pincer_arm.yaml";
+  const std::string scene = kRoot + "/models/scenes/pincer_arm_drawer.xml";
   const robot::Description d = robot::load_description(robot_file);
-  const auto family = host::make_family("pincer", kRoot + "/host_learner/config/families");
+  const auto family = host::make_family("pincer_arm", kRoot + "/host_learner/config/families");
   const fs::path run = fs::temp_directory_path() / ("mtrf_eval_" + std::to_string(getpid()));
   fs::remove_all(run);
 
@@ -86,7 +86,7 @@ TEST(Evaluation, RestoresArchivedStartsSafelyAndReportsEveryRestore) {
                           {MTRF_HOST_LEARNER,
                            "train",
                            "--family",
-                           "pincer",
+                           "pincer_arm",
                            "--method",
                            "mtrf",
                            "--run-dir",

@@ -164,7 +164,7 @@ int train_in_process(const fs::path& run, const std::string& log_name,
   std::vector<std::string> argv = {MTRF_HOST_LEARNER,
                                    "train",
                                    "--family",
-                                   "pincer",
+                                   "pincer_arm",
                                    "--method",
                                    "mtrf",
                                    "--run-dir",
@@ -224,7 +224,7 @@ TEST(InProcessRobot, PipelinedTrainingIsDeterministicAndItsTelemetryIsOnLcm) {
 
   // What lcm-spy shows: the run's telemetry, live on the multicast group (10 s of simulated
   // time: STATE and CTRL_STATUS at the status rate, OBS at the policy rate, TRAINING per phase).
-  const robot::Description d = robot::load_description(kRoot + "/config/robots/pincer.yaml");
+  const robot::Description d = robot::load_description(kRoot + "/config/robots/pincer_arm.yaml");
   const auto on = [&](std::string_view name) { return listener.count(msg::channel(d.id, name)); };
   EXPECT_GE(on(msg::kChannelState), 300);
   EXPECT_GE(on(msg::kChannelControllerStatus), 300);

@@ -64,11 +64,11 @@ std::pair<double, std::string> diagnosis(const robot::Description& d, msg::AuthK
 TEST(KeyMismatch, TheHostSaysWrongKeyWithinASecondAndARightKeyStillStarts) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
   const std::string root = MTRF_SOURCE_DIR;
-  const robot::Description d = robot::load_description(root + "/config/robots/pincer.yaml");
+  const robot::Description d = robot::load_description(root + "/config/robots/pincer_arm.yaml");
   const fs::path key_a = write_key("mtrf_key_a", 'a'), key_b = write_key("mtrf_key_b", 'b');
   testing::Process sim(
       {MTRF_SIM_BRIDGE, "--robot", d.source_path, "--scene",
-       root + "/models/scenes/pincer_drawer.xml", "--lockstep", "--lcm-url", testing::kUrl},
+       root + "/models/scenes/pincer_arm_drawer.xml", "--lockstep", "--lcm-url", testing::kUrl},
       testing::log_path("key_sim"));
   testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", d.source_path, "--bus", "shm", "--lockstep",
                          "--auth-key", key_a.string(), "--lcm-url", testing::kUrl},

@@ -35,12 +35,12 @@ using namespace std::chrono_literals;
 using C = controller_status_t;
 
 const std::string kRoot = MTRF_SOURCE_DIR;
-const std::string kRobot = kRoot + "/config/robots/pincer.yaml";
+const std::string kRobot = kRoot + "/config/robots/pincer_arm.yaml";
 
 std::unique_ptr<testing::Process> start_sim(const std::string& tag) {
   return std::make_unique<testing::Process>(
       std::vector<std::string>{MTRF_SIM_BRIDGE, "--robot", kRobot, "--scene",
-                               kRoot + "/models/scenes/pincer_drawer.xml", "--lockstep", "--seed",
+                               kRoot + "/models/scenes/pincer_arm_drawer.xml", "--lockstep", "--seed",
                                "5", "--lcm-url", testing::kUrl},
       testing::log_path("kill_sim_" + tag));
 }
@@ -52,7 +52,7 @@ std::unique_ptr<testing::Process> start_controller(const std::string& tag) {
 }
 std::unique_ptr<testing::Process> start_host(const fs::path& run, const std::string& tag) {
   return std::make_unique<testing::Process>(
-      std::vector<std::string>{MTRF_HOST_LEARNER, "train", "--family", "pincer", "--run-dir",
+      std::vector<std::string>{MTRF_HOST_LEARNER, "train", "--family", "pincer_arm", "--run-dir",
                                run.string(), "--steps", "100000", "--initial-random-steps", "50",
                                "--checkpoint-every", "100", "--replay-capacity", "20000",
                                "--no-auth", "--lcm-url", testing::kUrl, "--sac-config",

@@ -180,21 +180,21 @@ TEST(SimInTheLoop, LockstepHomesFollowsActionsHoldsAndFaultsWhenTheSimDies) {
   EXPECT_EQ(ctrl.wait_exit(10s), 0) << ctrl.log();
 }
 
-// The pincer's joints are all commanded by hand_q_target (config/robots/pincer.yaml): an action
+// The pincer's joints are all commanded by hand_q_target (config/robots/pincer_arm.yaml): an action
 // holding the arm at home and the opening (the last target) at 0.7 rad opens the pincer from home
 // (0.4 rad) to 0.7 rad within 2 s of sim time.
 TEST(SimInTheLoop, PincerOpensToTheHandTargetOfItsActions) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr)
     GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
   const std::string root = MTRF_SOURCE_DIR;
-  const std::string robot = root + "/config/robots/pincer.yaml";
+  const std::string robot = root + "/config/robots/pincer_arm.yaml";
   const robot::Description d = robot::load_description(robot);
   ASSERT_EQ(d.hand_joints(), (std::vector<int>{0, 1, 2, 3}));
   std::vector<double> targets;
   for (const robot::Joint& j : d.joints) targets.push_back(j.home_rad);
   Host host(d);
   testing::Process sim({MTRF_SIM_BRIDGE, "--robot", robot, "--scene",
-                        root + "/models/scenes/pincer_drawer.xml", "--lockstep", "--lcm-url", kUrl},
+                        root + "/models/scenes/pincer_arm_drawer.xml", "--lockstep", "--lcm-url", kUrl},
                        log_path("pincer_sim"));
   testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--lockstep",
                          "--no-auth", "--lcm-url", kUrl},

@@ -145,11 +145,11 @@ fs::path fresh_run_dir(const std::string& name) {
 
 TEST(Training, PincerMtrfFollowsDeclaredEdgesUsesNoResetsAndResumesWithBuffersIntact) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
-  const auto family = host::make_family("pincer", kRoot + "/host_learner/config/families");
+  const auto family = host::make_family("pincer_arm", kRoot + "/host_learner/config/families");
   const fs::path run = fresh_run_dir("resume");
-  Stack stack("pincer");
+  Stack stack("pincer_arm");
   std::string log;
-  ASSERT_EQ(stack.train("pincer", "mtrf", run, 300, &log), 0) << log;
+  ASSERT_EQ(stack.train("pincer_arm", "mtrf", run, 300, &log), 0) << log;
 
   const auto phases = metrics(run, "phase");
   ASSERT_EQ(phases.size(), 3U) << log;  // 300 steps of 100-step phases
@@ -171,7 +171,7 @@ TEST(Training, PincerMtrfFollowsDeclaredEdgesUsesNoResetsAndResumesWithBuffersIn
   EXPECT_GT(committed, 250);  // nearly every step is learnable in a healthy run
 
   // A second host process continues the run: nothing committed is lost, counters go on.
-  ASSERT_EQ(stack.train("pincer", "mtrf", run, 500, &log), 0) << log;
+  ASSERT_EQ(stack.train("pincer_arm", "mtrf", run, 500, &log), 0) << log;
   EXPECT_NE(log.find("resumed from"), std::string::npos) << log;
   const host::RunState second =
       host::RunFolder::load_state(*host::RunFolder(run).latest_checkpoint());
@@ -188,7 +188,7 @@ TEST(Training, PincerMtrfFollowsDeclaredEdgesUsesNoResetsAndResumesWithBuffersIn
 
 TEST(Training, EveryMethodRunsEndToEndOnThePincer) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
-  Stack stack("pincer");
+  Stack stack("pincer_arm");
   const std::map<std::string, std::vector<std::string>> slots = {
       {"sac", {"fill_drawer"}},
       {"reset_controller", {"fill_drawer", "reset"}},
@@ -196,7 +196,7 @@ TEST(Training, EveryMethodRunsEndToEndOnThePincer) {
   for (const auto& [method, names] : slots) {
     const fs::path run = fresh_run_dir(method);
     std::string log;
-    ASSERT_EQ(stack.train("pincer", method, run, 200, &log), 0) << method << ":\n" << log;
+    ASSERT_EQ(stack.train("pincer_arm", method, run, 200, &log), 0) << method << ":\n" << log;
     const auto phases = metrics(run, "phase");
     ASSERT_EQ(phases.size(), 2U) << method;
     for (const auto& p : phases) {
@@ -212,11 +212,11 @@ TEST(Training, EveryMethodRunsEndToEndOnThePincer) {
 
 TEST(Training, TwoRobotsFeedTheSameBuffersEachWithItsOwnTaskGraphState) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
-  const auto family = host::make_family("pincer", kRoot + "/host_learner/config/families");
-  Stack a("pincer", "pincer0"), b("pincer", "pincer1");
+  const auto family = host::make_family("pincer_arm", kRoot + "/host_learner/config/families");
+  Stack a("pincer_arm", "pincer_arm0"), b("pincer_arm", "pincer_arm1");
   const fs::path run = fresh_run_dir("two_robots");
   std::string log;
-  ASSERT_EQ(a.train("pincer", "mtrf", run, 400, &log, "pincer0,pincer1"), 0) << log;
+  ASSERT_EQ(a.train("pincer_arm", "mtrf", run, 400, &log, "pincer_arm0,pincer_arm1"), 0) << log;
   std::map<std::string, std::vector<YAML::Node>> by_robot;
   for (const auto& p : metrics(run, "phase")) by_robot[p["robot"].as<std::string>()].push_back(p);
   ASSERT_EQ(by_robot.size(), 2U);
@@ -246,8 +246,8 @@ TEST(Training, DiskFullWhileCheckpointingKeepsThePreviousCheckpointAndSaysWhy) {
     fs::path p;
     ~Unmount() { ::umount2(p.c_str(), MNT_DETACH); }
   } unmount{run};
-  Stack stack("pincer");
-  auto host = Stack::start_train("pincer", "mtrf", run, 3000);
+  Stack stack("pincer_arm");
+  auto host = Stack::start_train("pincer_arm", "mtrf", run, 3000);
   const fs::path latest = run / "checkpoints" / "LATEST";
   const auto until = std::chrono::steady_clock::now() + 60s;
   while (!fs::exists(latest) && host->running() && std::chrono::steady_clock::now() < until)

@@ -310,7 +310,7 @@ TEST_P(LoaderFuzz, RandomTextEditsAndNonUtf8BytesLoadValidOrAreRefusedWithReason
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedRobots, LoaderFuzz,
-                         ::testing::Values("dhand_sawyer.yaml", "pincer.yaml"),
+                         ::testing::Values("dhand_sawyer.yaml", "pincer_arm.yaml"),
                          [](const ::testing::TestParamInfo<const char*>& p) {
                            std::string n = p.param;
                            return n.substr(0, n.find('.'));
@@ -320,7 +320,7 @@ INSTANTIATE_TEST_SUITE_P(ShippedRobots, LoaderFuzz,
 // (yaml-cpp's depth guard or the loader's type checks), without exhausting the stack, in bounded
 // time.
 TEST(LoaderFuzzDeep, DeepNestingIsRefusedQuicklyWithAReason) {
-  const std::string base = read_text(source_path("config/robots/pincer.yaml"));
+  const std::string base = read_text(source_path("config/robots/pincer_arm.yaml"));
   const std::string key = "  control_hz: 1000";
   const std::size_t at = base.find(key);
   ASSERT_NE(at, std::string::npos);

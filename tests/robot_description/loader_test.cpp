@@ -311,9 +311,9 @@ TEST(LoadDescriptionRules, DocumentThatIsNotAMapIsRejected) {
 }
 
 TEST(WithId, ServesTheSameRobotUnderAnotherIdAndRefusesANonIdentifier) {
-  const Description d = load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer.yaml");
-  const Description copy = with_id(d, "pincer1");
-  EXPECT_EQ(copy.id, "pincer1");
+  const Description d = load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer_arm.yaml");
+  const Description copy = with_id(d, "pincer_arm1");
+  EXPECT_EQ(copy.id, "pincer_arm1");
   EXPECT_EQ(copy.joints.size(), d.joints.size());
   try {
     with_id(d, "pincer 1");

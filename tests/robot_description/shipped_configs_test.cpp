@@ -131,8 +131,8 @@ TEST(DhandSawyerConfig, ModelPathsResolveAgainstTheRepositoryRoot) {
 // opening directly (the family's joint-space action; no IK). The opening is the last joint, in
 // its own action group.
 TEST(PincerConfig, IsAPlanarThreeLinkArmAndPincerAllCommandedByJointTargetsOnOneBus) {
-  const Description d = load_description(source_path("config/robots/pincer.yaml"));
-  EXPECT_EQ(d.id, "pincer0");
+  const Description d = load_description(source_path("config/robots/pincer_arm.yaml"));
+  EXPECT_EQ(d.id, "pincer_arm0");
   EXPECT_EQ(d.n_joints(), 4);
   EXPECT_TRUE(d.arm_joints().empty());
   EXPECT_EQ(d.hand_joints(), (std::vector<int>{0, 1, 2, 3}));

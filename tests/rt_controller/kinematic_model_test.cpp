@@ -97,7 +97,7 @@ TEST_F(KinematicModelTest, IkStaysBoundedAndInsideSoftLimitsForUnreachableTarget
   EXPECT_LT(again.position_error_m, 1e-3);
 }
 
-// The planar pincer (models/pincer/robot.xml), its wrist on the soft stop, asked for a pose that
+// The planar pincer (models/pincer_arm/robot.xml), its wrist on the soft stop, asked for a pose that
 // needs the wrist 0.1 rad beyond it (the pose at wrist 2.05 rad, moved 1 cm): no joint values
 // meet it, so the solver's weights decide what is given up. Orientation weighted 0.1 m/rad, the
 // site misses by at most 1 cm and by less than half the miss of a solve that weighs yaw as
@@ -106,7 +106,7 @@ TEST_F(KinematicModelTest, IkStaysBoundedAndInsideSoftLimitsForUnreachableTarget
 // kind hand; here its shoulder, elbow and wrist are made kind arm, an IK on a planar arm.)
 TEST(PincerKinematics, AWristOnItsStopLeavesThePositionToShoulderAndElbow) {
   robot::Description d =
-      robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer.yaml");
+      robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer_arm.yaml");
   for (int j = 0; j < 3; ++j) d.joints[static_cast<std::size_t>(j)].kind = robot::JointKind::arm;
   const MjcfModel model(d.resolve_path(d.models.kinematics_mjcf), d);
   IkSettings unweighted;

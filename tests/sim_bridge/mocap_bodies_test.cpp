@@ -19,7 +19,7 @@ std::string path(const std::string& relative) {
   return std::string(MTRF_SOURCE_DIR) + "/" + relative;
 }
 
-// models/scenes/pincer_drawer.xml: body `drawer` at (0.33, -0.06, 0) m when closed, turned
+// models/scenes/pincer_arm_drawer.xml: body `drawer` at (0.33, -0.06, 0) m when closed, turned
 // 0.5 rad about z with its housing; drawer_slide opens it along its -x axis, 0 .. 0.14 m.
 constexpr double kDrawerClosedX_m = 0.33, kDrawerClosedY_m = -0.06, kDrawerYaw_rad = 0.5,
                  kDrawerOpen_m = 0.14;
@@ -33,8 +33,8 @@ void set_slide(Simulation& sim, double opening_m) {
 }
 
 TEST(MocapBodies, PincerDrawerScenePublishesTheObjectAsBody0AndTheDrawerAsBody1) {
-  const robot::Description d = robot::load_description(path("config/robots/pincer.yaml"));
-  Simulation sim(path("models/scenes/pincer_drawer.xml"), d);
+  const robot::Description d = robot::load_description(path("config/robots/pincer_arm.yaml"));
+  Simulation sim(path("models/scenes/pincer_arm_drawer.xml"), d);
   MocapBodies mocap(sim, MocapConfig{}, 1);
   EXPECT_EQ(mocap.size(), 2U);
   EXPECT_TRUE(mocap.tracks(0));
@@ -51,8 +51,8 @@ TEST(MocapBodies, HandArmSceneWithoutADrawerPublishesOnlyTheObject) {
 }
 
 TEST(MocapBodies, Body1PoseFollowsTheDrawerSlideAfterTheLatency) {
-  const robot::Description d = robot::load_description(path("config/robots/pincer.yaml"));
-  Simulation sim(path("models/scenes/pincer_drawer.xml"), d);
+  const robot::Description d = robot::load_description(path("config/robots/pincer_arm.yaml"));
+  Simulation sim(path("models/scenes/pincer_arm_drawer.xml"), d);
   const MocapConfig config{.noise_m = 0, .latency_s = 0.02, .dropout_probability = 0, .body_id = 0};
   MocapBodies mocap(sim, config, 1);
   for (int k = 0; k <= 4; ++k) {
@@ -79,8 +79,8 @@ TEST(MocapBodies, Body1PoseFollowsTheDrawerSlideAfterTheLatency) {
 }
 
 TEST(MocapBodies, EachBodyHasItsOwnNoiseStreamAndTheObjectsIsThatOfALoneEmulator) {
-  const robot::Description d = robot::load_description(path("config/robots/pincer.yaml"));
-  Simulation sim(path("models/scenes/pincer_drawer.xml"), d);
+  const robot::Description d = robot::load_description(path("config/robots/pincer_arm.yaml"));
+  Simulation sim(path("models/scenes/pincer_arm_drawer.xml"), d);
   const MocapConfig config{
       .noise_m = 0.002, .latency_s = 0, .dropout_probability = 0.1, .body_id = 0};
   constexpr uint32_t kSeed = 7;

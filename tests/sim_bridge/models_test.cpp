@@ -250,7 +250,8 @@ TEST_P(RobotModelTest, YamlJointPdGainsSettleEveryJointFromAPerturbedStart) {
 INSTANTIATE_TEST_SUITE_P(Models, RobotModelTest,
                          ::testing::Values(RobotCase{"dhand_sawyer",
                                                      "config/robots/dhand_sawyer.yaml"},
-                                           RobotCase{"pincer", "config/robots/pincer.yaml"}),
+                                           RobotCase{"pincer", "config/robots/pincer.yaml"},
+                                           RobotCase{"pincer_arm", "config/robots/pincer_arm.yaml"}),
                          [](const auto& test_info) { return test_info.param.name; });
 
 // --------------------------------------------------------------------------------------------
@@ -434,17 +435,19 @@ INSTANTIATE_TEST_SUITE_P(
         SceneCase{"pipe", "models/scenes/pipe.xml", "config/robots/dhand_sawyer.yaml"},
         SceneCase{"lightbulb", "models/scenes/lightbulb.xml", "config/robots/dhand_sawyer.yaml"},
         SceneCase{"basketball", "models/scenes/basketball.xml", "config/robots/dhand_sawyer.yaml"},
-        SceneCase{"pincer_drawer", "models/scenes/pincer_drawer.xml", "config/robots/pincer.yaml"}),
+        SceneCase{"pincer_drawer", "models/scenes/pincer_drawer.xml", "config/robots/pincer.yaml"},
+        SceneCase{"pincer_arm_drawer", "models/scenes/pincer_arm_drawer.xml",
+                  "config/robots/pincer_arm.yaml"}),
     [](const auto& test_info) { return test_info.param.name; });
 
 // The pincer scene's fence (walls, corner cuts, base collar, drawer rails) and the drawer's frame
 // stop the block but not the pincer, which works in a layer above them; the knob and its post stay
-// solid for both (models/scenes/pincer_drawer.xml: with a solid fence, training lost thousands of
+// solid for both (models/scenes/pincer_arm_drawer.xml: with a solid fence, training lost thousands of
 // steps with a finger pressed on a wall, every action moving nothing). And the block, once
 // placed inside a wall, is pushed out of it by the next step's contact.
 TEST(PincerDrawerScene, TheFenceAndTheDrawerFrameStopTheBlockButNotThePincer) {
   mtrf::test::MujocoHandlerGuard guard;
-  const ModelPtr model = mtrf::test::load_mjcf(source_path("models/scenes/pincer_drawer.xml"));
+  const ModelPtr model = mtrf::test::load_mjcf(source_path("models/scenes/pincer_arm_drawer.xml"));
   const mjModel& m = *model;
   ASSERT_EQ(m.npair, 0) << "explicit contact pairs would bypass the bitmasks";
   const auto geom = [&](const char* name) {
@@ -505,7 +508,7 @@ TEST(MujocoHarness, AnEngineErrorThrowsInsteadOfExiting) {
 
 TEST(MujocoHarness, AWarningIsRecordedAndFailsTheWarningCheck) {
   mtrf::test::MujocoHandlerGuard guard;
-  ModelPtr model = mtrf::test::load_mjcf(source_path("models/pincer/robot.xml"));
+  ModelPtr model = mtrf::test::load_mjcf(source_path("models/pincer_arm/robot.xml"));
   DataPtr data(mj_makeData(model.get()));
   data->qpos[0] = NAN;  // mj_step reports mjWARN_BADQPOS and resets the state
   mj_step(model.get(), data.get());

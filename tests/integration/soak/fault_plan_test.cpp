@@ -21,7 +21,7 @@ robot::Description load(const char* name) {
 }
 
 TEST(FaultPlan, SameSeedSamePlanOtherSeedOtherPlan) {
-  const auto d = load("pincer.yaml");
+  const auto d = load("pincer_arm.yaml");
   PlanOptions o;
   o.run_s = 600;
   EXPECT_EQ(to_yaml(random_plan(d, 7, o)), to_yaml(random_plan(d, 7, o)));
@@ -29,7 +29,7 @@ TEST(FaultPlan, SameSeedSamePlanOtherSeedOtherPlan) {
 }
 
 TEST(FaultPlan, FaultsAreSpacedInsideTheRunAndEveryKindAppearsOncePerRound) {
-  for (const char* robot : {"pincer.yaml", "dhand_sawyer.yaml"}) {
+  for (const char* robot : {"pincer_arm.yaml", "dhand_sawyer.yaml"}) {
     const auto d = load(robot);
     PlanOptions o;
     o.run_s = 30 * 60;
@@ -67,7 +67,7 @@ TEST(FaultPlan, EncoderSpikeIsAboveTheControllersSpikeThreshold) {
 }
 
 TEST(FaultPlan, SimBridgeLoadsTheScheduleAndLoadPlanReadsItBack) {
-  const auto d = load("pincer.yaml");
+  const auto d = load("pincer_arm.yaml");
   PlanOptions o;
   o.run_s = 300;
   const auto plan = random_plan(d, 5, o);
@@ -93,7 +93,7 @@ TEST(FaultPlan, SimBridgeLoadsTheScheduleAndLoadPlanReadsItBack) {
 }
 
 TEST(FaultPlan, ExpectationsFollowTheSafetyTable) {
-  const auto d = load("pincer.yaml");
+  const auto d = load("pincer_arm.yaml");
   auto e = [&](const std::string& kind, double value = 0) {
     return expectation(PlannedFault{kind, 10, 0.1, value, ""}, d);
   };

@@ -24,7 +24,7 @@ constexpr int64_t bit(int code) {
 class Judge : public ::testing::Test {
  protected:
   void SetUp() override {
-    d = robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer.yaml");
+    d = robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer_arm.yaml");
     // sim time s <-> wall kT0 + s (realtime), a SIM_STATE every 100 ms for 60 s.
     for (int i = 0; i <= 600; ++i) t.sim_clock.push_back({kT0 + i * 100'000, i * 0.1});
   }

@@ -104,6 +104,7 @@ std::vector<TaskEval> Evaluator::run(RobotEnv& env, int trials, std::int64_t env
         env.send_action(obs, family_->action(slot.action_task, obs, a, step));
         obs = env.next_observation();
         state = family_->state(obs, env.bodies());
+        state.prev_action.assign(a.begin(), a.end());
         ret += family_->reward(slot.reward_task, state);
       }
       const bool success = family_->success(slot.reward_task, state);

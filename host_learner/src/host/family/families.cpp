@@ -9,6 +9,7 @@
 #include <functional>
 #include <utility>
 
+#include "mtrf/host/family/pincer_arm_family.hpp"
 #include "mtrf/host/family/pincer_family.hpp"
 #include "mtrf/host/family/valve_family.hpp"
 #include "mtrf/host/task_family.hpp"
@@ -43,6 +44,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"basketball", make_basketball_family},
 #endif
       {"pincer", make_pincer_family},
+      {"pincer_arm", make_pincer_arm_family},
   };
   return families;
 }

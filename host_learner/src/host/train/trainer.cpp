@@ -370,7 +370,8 @@ void Trainer::step(RobotRun& r) {
   const observation_t next = r.env->next_observation();
   times_.robot_s += StepTimes::since(waiting);
   const PolicySlot& slot = schedule_->slots()[static_cast<std::size_t>(r.slot)];
-  const TaskState next_state = family_->state(next, r.env->bodies());
+  TaskState next_state = family_->state(next, r.env->bodies());
+  next_state.prev_action.assign(r.a.begin(), r.a.end());  // the action that led here
   family_->features(next_state, r.f_next);
   Rnd* rnd = policies_->rnd(r.slot);
   const double reward =

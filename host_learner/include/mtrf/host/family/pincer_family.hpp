@@ -1,33 +1,28 @@
 #pragma once
-// The pincer-drawer family (the MTRF paper's appendix B: a planar 3-link arm with a 2-finger
-// pincer, config/robots/pincer.yaml, and a drawer, models/scenes/pincer_drawer.xml). Three tasks
-// in a cycle, each resetting the next: grasp the block, fill the drawer (the block into the drawer,
-// the drawer closed; once the drawer is open, by pushing it shut with the held block) and pull
-// the drawer open by its knob handle (its back wall drags the block out toward the robot; the
-// drawer has an open front and no bottom, so grasp picks the block up again inside the open
-// drawer).
+// The pincer-drawer family of the MTRF paper's appendix B, in the paper's 2D form: a gantry moves a
+// parallel-jaw gripper in the plane (config/robots/pincer.yaml: x_drive, y_drive, pincer; no
+// rotation), with a puck and a drawer that slides along y (models/scenes/pincer_drawer.xml).
+// Three tasks in a cycle, each resetting the next: grasp the puck; fill the drawer (the puck in
+// the closed drawer: carry it in and push the drawer shut with it); pull the drawer open by its
+// handle post (the drawer's back wall brings the puck out with it, and grasp takes it from the
+// open drawer, which has no front and no bottom).
 //
 // Tasks (index order): grasp, fill_drawer, pull_open. Forward task: fill_drawer. No perturbation
 // task. Rewards, success predicates and selection: pincer_family.cpp; constants:
 // host_learner/config/families/pincer.yaml.
 //
-// State: hand_pos = pincer_site (the ee site), wrist_rot_x = the ee yaw (XYZ Euler z), hand_q =
-// [pincer opening (the robot's last joint), shoulder, elbow, wrist] (predicates read only the
-// opening, so a CSV state needs only hand_q0; the rewards' edge cost reads the arm joints when
-// present), drawer_open = how far the drawer body has slid from its closed place along the
-// drawer's -u axis (SceneBodies, world frame; pincer.yaml drawer.*).
-// Observation features (kObsDim = 18), none of which changes when the scene turns about the
-// base: the block's height and its distance from the base, the opening, the drawer's opening,
-// elbow and wrist angles, the 4 joint velocities (shoulder, elbow, wrist, pincer; rad/s); then
-// in the pincer's frame (ahead along its axis, to its left): block centre minus grasp point (2),
-// sin/cos of the block's yaw minus the pincer's (2), handle minus hand (2), the closed drawer's
-// interior centre minus the block (2). Lengths are scaled by observation.offset_scale_per_m.
-// Action (kActDim = 4, each in [-1, 1], clipped to the task's box): pincer opening (absolute,
-// -1 closed .. action.open_from_action open, open above it, at most action.max_opening_step_rad
-// from the measured opening), then a step of shoulder, elbow and wrist of at most
-// action.max_joint_step_rad each from the measured angles. Every joint is commanded directly
-// (config/robots/pincer.yaml: all of kind hand, n_hand 4); the end-effector target is the
-// measured pose.
+// State (TaskState, arena frame): obj_pos_m = the puck's centre, hand_pos_m = the grasp point
+// (pincer_site, between the fingers), hand_q_rad = {the jaws' opening}, drawer_open_m = how far
+// the drawer has slid out of its closed place (-y), joint_qd_rad_s = the three motors' velocities,
+// prev_action = the policy's previous action.
+// Observation features (kObsDim = 18): the grasp point (2), puck minus grasp point (2), handle
+// minus grasp point (2), the closed drawer's interior centre minus the puck (2), the puck (2), the
+// drawer's opening, the jaws' opening, the carriages' velocities (2) and the jaws' velocity, the
+// previous action (3). Positions and velocities are scaled by observation.offset_scale_per_m.
+// Action (kActDim = 3, each in [-1, 1], scaled onto the task's box): a step of the grasp point
+// along x and along y of at most action.max_step_m from where it is, then the jaws' opening
+// (absolute: -1 closed .. +1 open across action.opening_range_rad, at most
+// action.max_opening_step_rad from the measured opening). Every joint is commanded directly.
 #include <memory>
 #include <string>
 
