@@ -21,8 +21,8 @@
 
   Frames: world origin at the arena centre on the table top, z up. With every motor at 0 the
   site is at (0, 0, 0.035). The jaws point along +y. The fingers are 0.06 m long (y) and hang
-  from z 0.08 down to 0.02: they and the palm pass over the scene's 0.015 m walls and touch only
-  the puck and the drawer's handle post.
+  from z 0.08 down to 0.02; they and the palm touch only what the scene lets them (the puck and
+  the drawer's handle post in models/scenes/pincer_drawer.xml).
 
   Contact bits as in the other robots: the palm and fingers are contype 4 / conaffinity 9
   (environment and objects); the gantry itself has no contacts (contype 0, conaffinity 0).
@@ -33,9 +33,11 @@
 
   <!-- Joint stops (docs/models.md "Joint stops"): the motors' ranges are the YAML hard ranges,
        made stiff (solreflimit 5 ms) and engaged 0.01 rad inside (margin), as for the other
-       robots. The slides' ranges are the motor ranges times the transmission ratio; they are
-       not limited (the motor's stop bounds them through the equality). The equalities are as
-       stiff as the stops. -->
+       robots. Each slide has its own stop too, at the motor's range times the transmission
+       ratio, as stiff and engaged the same 0.01 rad (0.5 mm) inside: a contact pushing a finger
+       (the puck pressed against its outside by the gantry, up to 60 N) is held by the finger's
+       stop instead of turning the motor past its range through the equality. The equalities
+       are as stiff as the stops. -->
   <default>
     <default class="pincer_drive">
       <joint type="hinge" axis="0 0 1" limited="true" armature="0.00125" damping="0.02"
@@ -45,7 +47,7 @@
       <motor ctrllimited="true" gear="1"/>
     </default>
     <default class="pincer_gantry">
-      <joint type="slide" limited="false" damping="0"/>
+      <joint type="slide" limited="true" damping="0" margin="0.0005" solreflimit="0.005 1"/>
       <geom type="box" contype="0" conaffinity="0" rgba="0.2 0.4 0.7 1"/>
     </default>
     <default class="pincer_jaw">
@@ -61,7 +63,7 @@
       <geom class="pincer_drive" name="pincer_x_pulley_geom"/>
     </body>
     <body name="pincer_x_carriage" pos="0 0 0.12">
-      <joint class="pincer_gantry" name="x_axis" axis="1 0 0"/>
+      <joint class="pincer_gantry" name="x_axis" axis="1 0 0" range="-0.21 0.21"/>
       <geom class="pincer_gantry" name="pincer_x_beam" pos="0 0 0" size="0.015 0.3 0.01" mass="0.15"/>
       <!-- The y pulley rides on the x carriage. -->
       <body name="pincer_y_pulley" pos="0 -0.3 0.02">
@@ -69,7 +71,7 @@
         <geom class="pincer_drive" name="pincer_y_pulley_geom"/>
       </body>
       <body name="pincer_y_carriage" pos="0 0 -0.02">
-        <joint class="pincer_gantry" name="y_axis" axis="0 1 0"/>
+        <joint class="pincer_gantry" name="y_axis" axis="0 1 0" range="-0.21 0.21"/>
         <geom class="pincer_gantry" name="pincer_y_block" pos="0 -0.02 0" size="0.03 0.03 0.01"
               mass="0.05"/>
         <!-- The gripper motor (opening) rides on the y carriage. -->
@@ -87,11 +89,11 @@
         <!-- Fingers: 8 mm plates, inner faces 5 mm off the axis when closed (0 rad), 45 mm at
              0.8 rad: a 50 mm puck is held at 0.4 rad, the 30 mm handle post at 0.2 rad. -->
         <body name="pincer_finger_left" pos="-0.009 0 -0.05">
-          <joint class="pincer_gantry" name="finger_left" axis="-1 0 0"/>
+          <joint class="pincer_gantry" name="finger_left" axis="-1 0 0" range="0 0.04"/>
           <geom class="pincer_jaw" name="pincer_finger_left_geom" size="0.004 0.03 0.03" mass="0.03"/>
         </body>
         <body name="pincer_finger_right" pos="0.009 0 -0.05">
-          <joint class="pincer_gantry" name="finger_right" axis="1 0 0"/>
+          <joint class="pincer_gantry" name="finger_right" axis="1 0 0" range="0 0.04"/>
           <geom class="pincer_jaw" name="pincer_finger_right_geom" size="0.004 0.03 0.03" mass="0.03"/>
         </body>
       </body>

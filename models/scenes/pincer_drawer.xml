@@ -7,15 +7,21 @@
     body drawer (origin: the interior's centre), slide joint drawer_slide (0 closed .. 0.10 m
     open, toward -y); site drawer_handle_site (handle post centre); site target_site (interior
     centre, moves with the drawer); site arena_site (box = arena interior).
-  Everything the puck can touch is 0.015 m high (walls, the drawer's back and sides, its
-  channel): the puck (0.05 m high) stops against it, the gripper (0.02 m and up) passes over it.
-  The gripper touches only the puck and the drawer's handle post.
+  The fence (the walls, the drawer's channel) and the drawer's frame (back and sides) stop the
+  puck but not the gripper, which works in a layer above them (our abstraction: the paper does not
+  describe its pincer's contacts). So the jaws can take a puck that lies against a wall, and
+  nothing holds the gripper but the puck and the drawer's handle post. The fence is 0.1 m high:
+  a puck squeezed against it by the gripper (up to 60 N) does not climb it.
   Where the puck can be: |x|, |y| <= 0.175 (its centre, against a wall) or inside the drawer;
   the gripper's grasp point reaches |x|, |y| <= 0.205, so every place is graspable from behind
   (the jaws point along +y). Nothing can get behind the drawer: its channel's only opening is
   the drawer itself.
-  Contact bits: static parts and the drawer are contype 1 / conaffinity 0 (the drawer never
-  touches its channel: the slide joint carries it); the puck is contype 8 / conaffinity 31.
+  Contact bits (conaffinity 0 for everything static or carried by a joint; the drawer never
+  touches its channel: the slide joint carries it):
+    1  the table and the handle post: touched by the puck and the gripper;
+    16 the fence and the drawer's frame: touched by the puck only (the gripper's conaffinity
+       is 9).
+  The puck is contype 8 / conaffinity 31.
 -->
 <mujoco model="pincer_drawer">
   <compiler angle="radian" eulerseq="XYZ" inertiafromgeom="true"/>
@@ -27,9 +33,17 @@
       <geom type="box" contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
             rgba="0.55 0.45 0.35 1"/>
     </default>
+    <default class="pd_fence">
+      <geom type="box" contype="16" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
+            rgba="0.55 0.45 0.35 0.6"/>
+    </default>
     <default class="pd_drawer">
       <geom type="box" contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
             rgba="0.6 0.4 0.25 1"/>
+    </default>
+    <default class="pd_drawer_frame">
+      <geom type="box" contype="16" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
+            rgba="0.6 0.4 0.25 0.8"/>
     </default>
   </default>
 
@@ -37,35 +51,35 @@
     <light name="top_light" pos="0 0 2.0" dir="0 0 -1" directional="true" diffuse="0.7 0.7 0.7"/>
     <geom class="pd_static" name="table" pos="0 0 -0.025" size="0.35 0.35 0.025" friction="0.4 0.005 0.0001"
           rgba="0.75 0.7 0.6 1"/>
-    <!-- Walls 0.015 m high, inner faces at |x| = 0.2 and |y| = 0.2. -->
-    <geom class="pd_static" name="wall_left" pos="-0.205 0 0.0075" size="0.005 0.21 0.0075"/>
-    <geom class="pd_static" name="wall_right" pos="0.205 0 0.0075" size="0.005 0.21 0.0075"/>
-    <geom class="pd_static" name="wall_front" pos="0 -0.205 0.0075" size="0.21 0.005 0.0075"/>
-    <geom class="pd_static" name="wall_back" pos="0 0.205 0.0075" size="0.21 0.005 0.0075"/>
+    <!-- Walls, inner faces at |x| = 0.2 and |y| = 0.2. -->
+    <geom class="pd_fence" name="wall_left" pos="-0.205 0 0.05" size="0.005 0.21 0.05"/>
+    <geom class="pd_fence" name="wall_right" pos="0.205 0 0.05" size="0.005 0.21 0.05"/>
+    <geom class="pd_fence" name="wall_front" pos="0 -0.205 0.05" size="0.21 0.005 0.05"/>
+    <geom class="pd_fence" name="wall_back" pos="0 0.205 0.05" size="0.21 0.005 0.05"/>
     <!-- The drawer's channel: from the closed drawer's front (y = 0.085) to the back wall,
          between x = 0.05 and the right wall (0.2). -->
-    <geom class="pd_static" name="channel_left" pos="0.045 0.1425 0.0075" size="0.005 0.0575 0.0075"/>
+    <geom class="pd_fence" name="channel_left" pos="0.045 0.1425 0.05" size="0.005 0.0575 0.05"/>
     <site name="arena_site" type="box" pos="0 0 0.05" size="0.2 0.2 0.05" rgba="0 1 0 0.1" group="4"/>
 
     <!-- Drawer: interior 0.12 (x) x 0.09 (y) m, centred at (0.125, 0.13) when closed; open
          front (toward -y), no bottom: a puck inside it moves with the back wall as the drawer is
          pulled open and pushes the back wall when it is pushed in. The handle is a post
-         (radius 15 mm, 0.07 m high) ahead of and 1 cm left of the left side wall's front end, on
+         (radius 15 mm, 0.07 m high) ahead of and 2 cm left of the left side wall's front end, on
          a low arm, clear of the palm of a gripper backing out of the drawer's middle: the jaws close on it from behind (-y) and pull. -->
     <body name="drawer" pos="0.125 0.13 0">
       <joint name="drawer_slide" type="slide" axis="0 -1 0" limited="true" range="0 0.10"
              damping="1" frictionloss="0.05" armature="0.01"/>
-      <geom class="pd_drawer" name="drawer_back" pos="0 0.05 0.0075" size="0.07 0.005 0.0075"
+      <geom class="pd_drawer_frame" name="drawer_back" pos="0 0.05 0.04" size="0.07 0.005 0.04"
             mass="0.1"/>
-      <geom class="pd_drawer" name="drawer_side_left" pos="-0.065 0.005 0.0075"
-            size="0.005 0.05 0.0075" mass="0.05"/>
-      <geom class="pd_drawer" name="drawer_side_right" pos="0.065 0.005 0.0075"
-            size="0.005 0.05 0.0075" mass="0.05"/>
-      <geom class="pd_drawer" name="drawer_handle_arm" pos="-0.07 -0.055 0.0075"
-            size="0.01 0.01 0.0075" mass="0.005"/>
-      <geom class="pd_drawer" name="drawer_handle" type="cylinder" pos="-0.075 -0.068 0.035"
+      <geom class="pd_drawer_frame" name="drawer_side_left" pos="-0.065 0.005 0.04"
+            size="0.005 0.05 0.04" mass="0.05"/>
+      <geom class="pd_drawer_frame" name="drawer_side_right" pos="0.065 0.005 0.04"
+            size="0.005 0.05 0.04" mass="0.05"/>
+      <geom class="pd_drawer_frame" name="drawer_handle_arm" pos="-0.0775 -0.055 0.0075"
+            size="0.0175 0.01 0.0075" mass="0.005"/>
+      <geom class="pd_drawer" name="drawer_handle" type="cylinder" pos="-0.085 -0.068 0.035"
             size="0.015 0.035" mass="0.01" rgba="0.3 0.3 0.3 1"/>
-      <site name="drawer_handle_site" pos="-0.075 -0.068 0.035" size="0.006" rgba="1 0 0 0.5"/>
+      <site name="drawer_handle_site" pos="-0.085 -0.068 0.035" size="0.006" rgba="1 0 0 0.5"/>
       <site name="target_site" pos="0 0 0.025" size="0.01" rgba="0 0 1 0.3"/>
     </body>
 

@@ -24,7 +24,7 @@ using ::testing::HasSubstr;
 const std::string kConfigDir = std::string(MTRF_SOURCE_DIR) + "/host_learner/config/families";
 // pincer.yaml drawer.*: the closed interior's centre, its half size, the handle closed.
 constexpr double kCx = 0.125, kCy = 0.13, kHalfY = 0.045;
-constexpr double kHandleX = 0.05, kHandleY = 0.062;
+constexpr double kHandleX = 0.04, kHandleY = 0.062;
 
 class PincerFamilyTest : public ::testing::Test {
  protected:

@@ -48,7 +48,7 @@ constexpr double kStep_m = 0.015, kOpeningMax_rad = 0.8;
 constexpr double kOpen = 0.8, kClosed = 0.0;
 // The drawer (pincer.yaml drawer.*): the closed interior's centre and the handle post, closed.
 constexpr Xy kInterior = {0.125, 0.13};
-constexpr Xy kHandle = {0.05, 0.062};
+constexpr Xy kHandle = {0.04, 0.062};
 
 float unit(double v) {
   return static_cast<float>(std::clamp(v, -1.0, 1.0));
@@ -193,8 +193,13 @@ TEST(PincerCycle, ScriptedHostCompletesEveryTaskOfTheCycleWithinAPhaseEach) {
       {[](const host::TaskState& s) { return Xy{s.hand_pos_m[0], s.hand_pos_m[1] - 0.03}; },
        kClosed}};
   // Let go of the handle, back off, come up behind the puck in the open drawer, grasp it.
+  // (Round the post: straight back from it, then across behind the puck.)
   const std::vector<Leg> grasp_in_drawer = {{at_handle(0.0), kOpen, 4},
-                                            {at_handle(0.05), kOpen, 0, 0.01},
+                                            {at_handle(0.07), kOpen, 0, 0.01},
+                                            {[](const host::TaskState& s) {
+                                               return Xy{s.obj_pos_m[0], s.hand_pos_m[1]};
+                                             },
+                                             kOpen, 0, 0.01},
                                             {behind_puck(0.06), kOpen, 0, 0.01},
                                             {behind_puck(0.0), kOpen},
                                             {behind_puck(0.0), kClosed, 20}};

@@ -33,7 +33,7 @@ observation:
 drawer:
   closed_xy_m: [0.125, 0.13]          # body `drawer` (mocap body 1) when closed
   interior_half_size_m: [0.06, 0.045]  # interior 0.12 (x) x 0.09 (y)
-  handle_closed_xy_m: [0.05, 0.062]    # drawer_handle_site with the drawer closed
+  handle_closed_xy_m: [0.04, 0.062]    # drawer_handle_site with the drawer closed
 
 tasks:
   grasp:

@@ -32,6 +32,8 @@ RobotEnv::RobotEnv(msg::Layout layout, RobotEnvConfig config)
                              &RobotEnv::on_observation, this);
   obs->setQueueCapacity(4);
   lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelMocap), &RobotEnv::on_mocap, this);
+  lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelSafetyEvent),
+                 &RobotEnv::on_safety_event, this);
   // Latest value only (docs/design.md §3): the newest state is the one that matters.
   lcm_.subscribe(msg::channel(config_.robot_id, msg::kChannelSimState), &RobotEnv::on_sim_state,
                  this)
@@ -48,6 +50,19 @@ void RobotEnv::publish(std::string_view name, const Msg& m) {
   if (local_)
     while (lcm_.handleTimeout(0) > 0) {
     }
+}
+
+// The newest event that faulted the controller: a FAULT's error names its cause.
+void RobotEnv::on_safety_event(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+  safety_event_t e;
+  if (!msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, e))
+    return;
+  if (e.active && e.reaction == safety_event_t::REACTION_FAULT) fault_cause_ = e.detail;
+}
+
+std::string RobotEnv::fault_text(int64_t fault_bits) const {
+  return "fault bits " + std::to_string(fault_bits) +
+         (fault_cause_.empty() ? std::string() : ", last cause: " + fault_cause_);
 }
 
 void RobotEnv::on_sim_state(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
@@ -135,8 +150,8 @@ void RobotEnv::start_session(int64_t session_id) {
       },
       "ready controller (IDLE)");
   if (status_->mode == controller_status_t::MODE_FAULT) {
-    throw RobotError(RobotError::Kind::Fault, "controller is in FAULT (fault bits " +
-                                                  std::to_string(status_->fault_bits) +
+    throw RobotError(RobotError::Kind::Fault, "controller is in FAULT (" +
+                                                  fault_text(status_->fault_bits) +
                                                   "): an operator must reset it");
   }
   session_ = session_id;
@@ -196,7 +211,7 @@ const observation_t& RobotEnv::next_observation() {
   last_step_ = current_.step;
   if (current_.mode == controller_status_t::MODE_FAULT) {
     throw RobotError(RobotError::Kind::Fault,
-                     "controller faulted (fault bits " + std::to_string(current_.fault_bits) + ")");
+                     "controller faulted (" + fault_text(current_.fault_bits) + ")");
   }
   if (current_.mode == controller_status_t::MODE_HOLD) {  // we were late: the same session goes on
     command(command_t::VERB_RESUME);

@@ -124,6 +124,8 @@ class RobotEnv {
   void on_observation(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_mocap(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_sim_state(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void on_safety_event(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  std::string fault_text(int64_t fault_bits) const;
   void command(int8_t verb);
   template <class Msg>
   void publish(std::string_view name, const Msg& m);
@@ -138,6 +140,7 @@ class RobotEnv {
   SceneBodies bodies_;
   std::optional<sim_command_t> sim_state_;
   int64_t sim_states_received_ = 0;
+  std::string fault_cause_;  // detail of the newest safety event that faulted the controller
   int64_t sim_seq_ = 0;
   observation_t current_;
   int64_t last_step_ = -1;

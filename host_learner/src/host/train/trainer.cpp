@@ -209,11 +209,19 @@ int Trainer::run() {
       }
     }
   } catch (const RobotError& e) {
-    // A hard fault or a silent robot: keep what was learned, say why, stop.
+    // A hard fault or a silent robot: keep what was learned, say why (for a FAULT, with the
+    // measured state that shows which joint), stop.
     checkpoint();
-    metrics_->stopped(state_.env_steps, e.what());
+    std::string why = e.what();
+    if (e.kind() == RobotError::Kind::Fault) {
+      for (const RobotRun& r : robots_) {
+        if (const auto& seen = r.env->newest_observation())
+          why += "; " + r.id + ": " + describe_measured_state(robot_, *seen);
+      }
+    }
+    metrics_->stopped(state_.env_steps, why);
     std::fprintf(stderr, "train: stopped at step %lld: %s\n",
-                 static_cast<long long>(state_.env_steps), e.what());
+                 static_cast<long long>(state_.env_steps), why.c_str());
     return 3;
   }
   checkpoint();
