@@ -57,44 +57,49 @@
   </default>
 
   <worldbody>
-    <!-- The x pulley sits on the gantry's frame (world), outside the arena. -->
-    <body name="pincer_x_pulley" pos="-0.3 -0.3 0.12">
-      <joint class="pincer_drive" name="x_drive" range="-4.2 4.2"/>
-      <geom class="pincer_drive" name="pincer_x_pulley_geom"/>
-    </body>
-    <body name="pincer_x_carriage" pos="0 0 0.12">
-      <joint class="pincer_gantry" name="x_axis" axis="1 0 0" range="-0.21 0.21"/>
-      <geom class="pincer_gantry" name="pincer_x_beam" pos="0 0 0" size="0.015 0.3 0.01" mass="0.15"/>
-      <!-- The y pulley rides on the x carriage. -->
-      <body name="pincer_y_pulley" pos="0 -0.3 0.02">
+    <!-- The gantry's fixed frame: everything of the robot hangs from it. -->
+    <body name="pincer_base" pos="0 0 0">
+      <geom class="pincer_gantry" name="pincer_frame" pos="-0.25 -0.3 0.12" size="0.08 0.02 0.01"
+            mass="1.0"/>
+      <!-- The three motors stand on the gantry's frame, outside the arena, as on an H-bot
+           stage: the belts and the jaws' cable carry their motion to the carriages. Their bodies
+           come first, so the YAML joints lead qpos and qvel in YAML order. -->
+      <body name="pincer_x_pulley" pos="-0.3 -0.3 0.12">
+        <joint class="pincer_drive" name="x_drive" range="-4.2 4.2"/>
+        <geom class="pincer_drive" name="pincer_x_pulley_geom"/>
+      </body>
+      <body name="pincer_y_pulley" pos="-0.25 -0.3 0.12">
         <joint class="pincer_drive" name="y_drive" range="-4.2 4.2"/>
         <geom class="pincer_drive" name="pincer_y_pulley_geom"/>
       </body>
-      <body name="pincer_y_carriage" pos="0 0 -0.02">
-        <joint class="pincer_gantry" name="y_axis" axis="0 1 0" range="-0.21 0.21"/>
-        <geom class="pincer_gantry" name="pincer_y_block" pos="0 -0.02 0" size="0.03 0.03 0.01"
-              mass="0.05"/>
-        <!-- The gripper motor (opening) rides on the y carriage. -->
-        <body name="pincer_jaw_pulley" pos="0 -0.04 0.01">
-          <joint class="pincer_drive" name="pincer" range="0 0.8" armature="0.0005" damping="0.005"/>
-          <geom class="pincer_drive" name="pincer_jaw_pulley_geom" size="0.01 0.005" mass="0.02"/>
-        </body>
-        <!-- Palm: the bar the fingers slide on, behind the grasp point (its face at y = -0.03),
-             wide enough for the open jaws. -->
-        <geom class="pincer_jaw" name="pincer_palm" pos="0 -0.036 -0.05" size="0.055 0.006 0.03"
-              mass="0.05"/>
-        <!-- End effector: the grasp point, between the fingers at mid-finger, 0.035 m above the
-             table (the puck's upper half). -->
-        <site name="pincer_site" pos="0 0 -0.065" size="0.006" rgba="0 1 0 0.5"/>
-        <!-- Fingers: 8 mm plates, inner faces 5 mm off the axis when closed (0 rad), 45 mm at
-             0.8 rad: a 50 mm puck is held at 0.4 rad, the 30 mm handle post at 0.2 rad. -->
-        <body name="pincer_finger_left" pos="-0.009 0 -0.05">
-          <joint class="pincer_gantry" name="finger_left" axis="-1 0 0" range="0 0.04"/>
-          <geom class="pincer_jaw" name="pincer_finger_left_geom" size="0.004 0.03 0.03" mass="0.03"/>
-        </body>
-        <body name="pincer_finger_right" pos="0.009 0 -0.05">
-          <joint class="pincer_gantry" name="finger_right" axis="1 0 0" range="0 0.04"/>
-          <geom class="pincer_jaw" name="pincer_finger_right_geom" size="0.004 0.03 0.03" mass="0.03"/>
+      <body name="pincer_jaw_pulley" pos="-0.2 -0.3 0.12">
+        <joint class="pincer_drive" name="pincer" range="0 0.8" armature="0.0005" damping="0.005"/>
+        <geom class="pincer_drive" name="pincer_jaw_pulley_geom" size="0.01 0.005" mass="0.02"/>
+      </body>
+      <body name="pincer_x_carriage" pos="0 0 0.12">
+        <joint class="pincer_gantry" name="x_axis" axis="1 0 0" range="-0.21 0.21"/>
+        <geom class="pincer_gantry" name="pincer_x_beam" pos="0 0 0" size="0.015 0.3 0.01" mass="0.15"/>
+        <body name="pincer_y_carriage" pos="0 0 -0.02">
+          <joint class="pincer_gantry" name="y_axis" axis="0 1 0" range="-0.21 0.21"/>
+          <geom class="pincer_gantry" name="pincer_y_block" pos="0 -0.02 0" size="0.03 0.03 0.01"
+                mass="0.05"/>
+          <!-- Palm: the bar the fingers slide on, behind the grasp point (its face at y = -0.03),
+               wide enough for the open jaws. -->
+          <geom class="pincer_jaw" name="pincer_palm" pos="0 -0.036 -0.05" size="0.055 0.006 0.03"
+                mass="0.05"/>
+          <!-- End effector: the grasp point, between the fingers at mid-finger, 0.035 m above the
+               table (the puck's upper half). -->
+          <site name="pincer_site" pos="0 0 -0.065" size="0.006" rgba="0 1 0 0.5"/>
+          <!-- Fingers: 8 mm plates, inner faces 5 mm off the axis when closed (0 rad), 45 mm at
+               0.8 rad: a 50 mm puck is held at 0.4 rad, the 30 mm handle post at 0.2 rad. -->
+          <body name="pincer_finger_left" pos="-0.009 0 -0.05">
+            <joint class="pincer_gantry" name="finger_left" axis="-1 0 0" range="0 0.04"/>
+            <geom class="pincer_jaw" name="pincer_finger_left_geom" size="0.004 0.03 0.03" mass="0.03"/>
+          </body>
+          <body name="pincer_finger_right" pos="0.009 0 -0.05">
+            <joint class="pincer_gantry" name="finger_right" axis="1 0 0" range="0 0.04"/>
+            <geom class="pincer_jaw" name="pincer_finger_right_geom" size="0.004 0.03 0.03" mass="0.03"/>
+          </body>
         </body>
       </body>
     </body>

@@ -10,8 +10,8 @@
   The fence (the walls, the drawer's channel) and the drawer's frame (back and sides) stop the
   puck but not the gripper, which works in a layer above them (our abstraction: the paper does not
   describe its pincer's contacts). So the jaws can take a puck that lies against a wall, and
-  nothing holds the gripper but the puck and the drawer's handle post. The fence is 0.1 m high:
-  a puck squeezed against it by the gripper (up to 60 N) does not climb it.
+  nothing holds the gripper but the puck and the drawer's handle post. The fence, and the drawer's
+  back wall, are 0.2 m high: a puck thrown up does not leave the arena or land behind the drawer.
   Where the puck can be: |x|, |y| <= 0.175 (its centre, against a wall) or inside the drawer;
   the gripper's grasp point reaches |x|, |y| <= 0.205, so every place is graspable from behind
   (the jaws point along +y). Nothing can get behind the drawer: its channel's only opening is
@@ -33,9 +33,12 @@
       <geom type="box" contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
             rgba="0.55 0.45 0.35 1"/>
     </default>
+    <!-- The fence and the drawer's frame are stiff for the puck: a 2 ms time constant, made the
+         contact's by solmix. With MuJoCo's default (20 ms) the gripper, which passes through
+         them with up to 60 N, pressed a puck through a wall and off the table. -->
     <default class="pd_fence">
       <geom type="box" contype="16" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
-            rgba="0.55 0.45 0.35 0.6"/>
+            solref="0.002 1" solmix="1000000" rgba="0.55 0.45 0.35 0.6"/>
     </default>
     <default class="pd_drawer">
       <geom type="box" contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
@@ -43,7 +46,7 @@
     </default>
     <default class="pd_drawer_frame">
       <geom type="box" contype="16" conaffinity="0" condim="3" friction="0.8 0.005 0.0001"
-            rgba="0.6 0.4 0.25 0.8"/>
+            solref="0.002 1" solmix="1000000" rgba="0.6 0.4 0.25 0.8"/>
     </default>
   </default>
 
@@ -51,15 +54,15 @@
     <light name="top_light" pos="0 0 2.0" dir="0 0 -1" directional="true" diffuse="0.7 0.7 0.7"/>
     <geom class="pd_static" name="table" pos="0 0 -0.025" size="0.35 0.35 0.025" friction="0.4 0.005 0.0001"
           rgba="0.75 0.7 0.6 1"/>
-    <!-- Walls, inner faces at |x| = 0.2 and |y| = 0.2. -->
-    <geom class="pd_fence" name="wall_left" pos="-0.205 0 0.05" size="0.005 0.21 0.05"/>
-    <geom class="pd_fence" name="wall_right" pos="0.205 0 0.05" size="0.005 0.21 0.05"/>
-    <geom class="pd_fence" name="wall_front" pos="0 -0.205 0.05" size="0.21 0.005 0.05"/>
-    <geom class="pd_fence" name="wall_back" pos="0 0.205 0.05" size="0.21 0.005 0.05"/>
+    <!-- Walls 0.1 m thick and 0.2 m high, inner faces at |x| = 0.2 and |y| = 0.2. -->
+    <geom class="pd_fence" name="wall_left" pos="-0.25 0 0.1" size="0.05 0.3 0.1"/>
+    <geom class="pd_fence" name="wall_right" pos="0.25 0 0.1" size="0.05 0.3 0.1"/>
+    <geom class="pd_fence" name="wall_front" pos="0 -0.25 0.1" size="0.3 0.05 0.1"/>
+    <geom class="pd_fence" name="wall_back" pos="0 0.25 0.1" size="0.3 0.05 0.1"/>
     <!-- The drawer's channel: from the closed drawer's front (y = 0.085) to the back wall,
          between x = 0.05 and the right wall (0.2). -->
-    <geom class="pd_fence" name="channel_left" pos="0.045 0.1425 0.05" size="0.005 0.0575 0.05"/>
-    <site name="arena_site" type="box" pos="0 0 0.05" size="0.2 0.2 0.05" rgba="0 1 0 0.1" group="4"/>
+    <geom class="pd_fence" name="channel_left" pos="0.045 0.1425 0.1" size="0.005 0.0575 0.1"/>
+    <site name="arena_site" type="box" pos="0 0 0.1" size="0.2 0.2 0.1" rgba="0 1 0 0.1" group="4"/>
 
     <!-- Drawer: interior 0.12 (x) x 0.09 (y) m, centred at (0.125, 0.13) when closed; open
          front (toward -y), no bottom: a puck inside it moves with the back wall as the drawer is
@@ -67,9 +70,10 @@
          (radius 15 mm, 0.07 m high) ahead of and 2 cm left of the left side wall's front end, on
          a low arm, clear of the palm of a gripper backing out of the drawer's middle: the jaws close on it from behind (-y) and pull. -->
     <body name="drawer" pos="0.125 0.13 0">
+      <!-- A stiff closed stop: the puck pushed in by the gripper presses the drawer onto it. -->
       <joint name="drawer_slide" type="slide" axis="0 -1 0" limited="true" range="0 0.10"
-             damping="1" frictionloss="0.05" armature="0.01"/>
-      <geom class="pd_drawer_frame" name="drawer_back" pos="0 0.05 0.04" size="0.07 0.005 0.04"
+             damping="1" frictionloss="0.05" armature="0.01" solreflimit="0.002 1"/>
+      <geom class="pd_drawer_frame" name="drawer_back" pos="0 0.055 0.1" size="0.07 0.01 0.1"
             mass="0.1"/>
       <geom class="pd_drawer_frame" name="drawer_side_left" pos="-0.065 0.005 0.04"
             size="0.005 0.05 0.04" mass="0.05"/>
@@ -88,7 +92,8 @@
     <body name="object" pos="-0.08 0.05 0.025">
       <freejoint name="object_joint"/>
       <geom name="puck_geom" type="cylinder" size="0.025 0.025" mass="0.05" contype="8"
-            conaffinity="31" condim="4" friction="0.5 0.01 0.0002" rgba="0.9 0.55 0.1 1"/>
+            conaffinity="31" condim="4" friction="0.5 0.01 0.0002"
+            rgba="0.9 0.55 0.1 1"/>
       <site name="object_site" pos="0 0 0" size="0.008" rgba="1 0 0 0.5"/>
     </body>
     <camera name="scene_camera" mode="fixed" pos="0 -0.7 0.8" xyaxes="1 0 0 0 0.75 0.66"/>

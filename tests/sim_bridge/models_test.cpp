@@ -385,7 +385,8 @@ TEST_P(SceneTest, RobotNeverSelfCollidesButItsFingertipsTouchObjectsAndTheTable)
     const int body = m.geom_bodyid[g1];
     const bool leaf = std::none_of(m.body_parentid + 1, m.body_parentid + m.nbody,
                                    [body](int parent) { return parent == body; });
-    if (!leaf) continue;
+    // A leaf whose geom touches nothing (the pincer's motor pulleys) is not a fingertip.
+    if (!leaf || (m.geom_contype[g1] | m.geom_conaffinity[g1]) == 0) continue;
     ++fingertip_geoms;
     EXPECT_TRUE(mtrf::test::bitmasks_allow_contact(m, g1, table)) << mj_id2name(&m, mjOBJ_GEOM, g1);
     for (int g2 : object_geoms) {
@@ -497,6 +498,72 @@ TEST(PincerDrawerScene, TheFenceAndTheDrawerFrameStopTheBlockButNotThePincer) {
   mj_forward(model.get(), data.get());
   for (int k = 0; k < 200; ++k) mj_step(model.get(), data.get());
   EXPECT_LE(data->qpos[adr + 1], 0.38 - 0.02 + 0.002) << "the block's centre after 0.2 s";
+}
+
+// The 2D pincer's gripper passes through the fence and the drawer's frame (they stop the puck
+// only: models/scenes/pincer_drawer.xml), so it can press a puck into them with its full drive
+// torque (3 N m through 0.05 m/rad: 60 N). The fault: a puck pressed through a wall and off the
+// table. The reaction wanted, over 1 s of pressing with the palm into the back wall, with a
+// finger's outside into a side wall and with the palm into the closed drawer's back wall: the
+// stiff fence lets the puck in by at most 3 mm at the impact and 1 mm once pressed (after
+// 0.2 s), the puck stays on the table top (its centre within 10 mm of its resting height), and
+// the drawer's closed stop holds the drawer within 2 mm.
+TEST(PincerDrawerScene, APuckPressedByTheGripperAtFullTorqueStaysOutOfTheFenceAndTheDrawer) {
+  mtrf::test::MujocoHandlerGuard guard;
+  const ModelPtr model = mtrf::test::load_mjcf(source_path("models/scenes/pincer_drawer.xml"));
+  const mjModel& m = *model;
+  const auto qadr = [&](const char* joint) {
+    const int id = mj_name2id(&m, mjOBJ_JOINT, joint);
+    EXPECT_GE(id, 0) << joint;
+    return m.jnt_qposadr[id];
+  };
+  const auto actuator = [&](const char* name) { return mj_name2id(&m, mjOBJ_ACTUATOR, name); };
+  struct Case {
+    const char* what;
+    double puck_x, puck_y, site_x, site_y;
+    const char* pushing;   // the drive pushing at full torque
+    int axis;              // the puck coordinate pressed (0 x, 1 y)
+    double face_m;         // the puck's centre against the wall
+  };
+  constexpr double kRatio = 0.05, kPuckR = 0.025;
+  const Case cases[] = {
+      {"palm into the back wall", 0.0, 0.17, 0.0, 0.17 - kPuckR - 0.031, "y_drive", 1,
+       0.2 - kPuckR},
+      {"finger's outside into the right wall", 0.17, 0.0, 0.17 - kPuckR - 0.054, 0.0, "x_drive",
+       0, 0.2 - kPuckR},
+      {"palm into the closed drawer's back wall", 0.125, 0.13, 0.125, 0.13 - kPuckR - 0.031,
+       "y_drive", 1, 0.175 - kPuckR}};
+  for (const Case& c : cases) {
+    const DataPtr data(mj_makeData(model.get()));
+    mjData& d = *data;
+    d.qpos[qadr("x_drive")] = c.site_x / kRatio;
+    d.qpos[qadr("y_drive")] = c.site_y / kRatio;
+    d.qpos[qadr("pincer")] = 0.78;
+    const int puck = qadr("object_joint");
+    d.qpos[puck + 0] = c.puck_x;
+    d.qpos[puck + 1] = c.puck_y;
+    d.qpos[puck + 2] = kPuckR;
+    mtrf::sim::satisfy_joint_equalities(m, d);
+    mj_forward(&m, &d);
+    double worst = -1.0, settled = -1.0, z_off = 0.0, drawer_min = 1.0;
+    for (int k = 0; k < 1000; ++k) {
+      d.ctrl[actuator(c.pushing)] = 3.0;
+      d.ctrl[actuator("pincer")] = 0.3;  // jaws held open
+      mj_step(&m, &d);
+      const double into_m = d.qpos[puck + c.axis] - c.face_m;
+      worst = std::max(worst, into_m);
+      if (k >= 200) settled = std::max(settled, into_m);
+      z_off = std::max(z_off, std::abs(d.qpos[puck + 2] - kPuckR));
+      drawer_min = std::min(drawer_min, d.qpos[qadr("drawer_slide")]);
+    }
+    std::printf("[ pincer fence ] %s: into it by %.2f mm at most, %.2f mm pressed\n", c.what,
+                1000 * worst, 1000 * settled);
+    EXPECT_LE(worst, 0.003) << c.what;
+    EXPECT_LE(settled, 0.001) << c.what;
+    EXPECT_LE(z_off, 0.01) << c.what << ": the puck left the table top";
+    EXPECT_GE(drawer_min, -0.002) << c.what << ": the drawer past its closed stop";
+    EXPECT_EQ(warning_counts(d), "") << c.what;
+  }
 }
 
 // The harness itself: a MuJoCo error must be reported, not kill the test binary (docs/design.md §3:
