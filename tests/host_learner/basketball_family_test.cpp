@@ -4,9 +4,11 @@
 // hand-made states, and the YAML's error reports.
 #include "mtrf/host/family/basketball_family.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -113,6 +115,41 @@ TEST_F(BasketballFamilyTest, DunkRewardsTheBallOverTheRim) {
   EXPECT_FALSE(family_->success(T::kDunk, off));
   // Dropped under the hoop: -2 * 0.425 - 1.
   EXPECT_NEAR(family_->reward(T::kDunk, at({0.125, 0.25, 0.045})), -1.85, 1e-9);
+}
+
+// The 23-joint robot at rest: hand joints at 0, the palm at (0.6, 0.1, 0.3) facing down.
+observation_t hand_arm_observation() {
+  observation_t obs{};
+  obs.n_joints = 23;
+  obs.q.assign(23, 0.0);
+  obs.qd.assign(23, 0.0);
+  obs.ee_pos[0] = 0.6;
+  obs.ee_pos[1] = 0.1;
+  obs.ee_pos[2] = 0.3;
+  const double s = std::sqrt(0.5);
+  obs.ee_quat[0] = s;
+  obs.ee_quat[2] = s;
+  obs.object_valid = true;
+  obs.object_quat[0] = 1;
+  return obs;
+}
+
+// lift's x, y box is [-0.1, 0.1] (released slow x, y): the policy's whole [-1, 1] spans it, so a
+// step of the output is a step of the command everywhere, and |a| <= 0.1 is not all it can use.
+TEST_F(BasketballFamilyTest, LiftsNarrowXyBoxIsScaledOntoThePolicysWholeRange) {
+  const observation_t obs = hand_arm_observation();
+  std::vector<float> a(22, 0.0F);
+  const double step_m = 0.01;  // action.max_ee_delta_m
+  for (float x : {-1.0F, -0.5F, 0.0F, 0.5F, 1.0F}) {
+    a[16] = x;
+    a[17] = -x;
+    const action_t r = family_->action(T::kLift, obs, a, 0);
+    EXPECT_NEAR(r.ee_pos_target[0], 0.6 + 0.1 * x * step_m, 1e-12) << x;
+    EXPECT_NEAR(r.ee_pos_target[1], 0.1 - 0.1 * x * step_m, 1e-12) << x;
+  }
+  // recenter's x box is [-1, 1]: the same output commands ten times the step.
+  a[16] = 0.5F;
+  EXPECT_NEAR(family_->action(T::kRecenter, obs, a, 0).ee_pos_target[0], 0.6 + 0.5 * step_m, 1e-12);
 }
 
 TEST_F(BasketballFamilyTest, SelectionFollowsTheReleasedBasketGraph) {

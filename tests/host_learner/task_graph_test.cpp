@@ -1,7 +1,11 @@
 // Specification of TaskGraph (host_learner/src/host/family/task_graph.cpp) and the family
 // registry (families.cpp): reset-free training refuses a graph with a dead end and names it; a
-// transition outside the declared edges is an error; every shipped family loads.
+// transition outside the declared edges is an error; every shipped family loads. And the action
+// box map every family shares: a policy output is scaled onto its task's box, never clipped.
+#include <cmath>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -113,6 +117,43 @@ TEST(Families, UnknownFamilyOrTaskIsNamedWithTheKnownOnes) {
                                     "perturb)"));
   }
   EXPECT_THROW(make_family("valve", "/nonexistent"), FamilyError);
+}
+
+TEST(ScaleToBox, MapsMinusOneToLoOneToHiAndZeroToTheMidpoint) {
+  EXPECT_DOUBLE_EQ(scale_to_box(-0.1, 0.3, -1.0F), -0.1);
+  EXPECT_DOUBLE_EQ(scale_to_box(-0.1, 0.3, 1.0F), 0.3);
+  EXPECT_DOUBLE_EQ(scale_to_box(-0.1, 0.3, 0.0F), 0.1);
+  // Linear in between: half way from the midpoint to hi, not the value clipped into the box.
+  EXPECT_DOUBLE_EQ(scale_to_box(-0.1, 0.3, 0.5F), 0.2);
+  EXPECT_DOUBLE_EQ(scale_to_box(-0.1, 0.1, 0.5F), 0.05);  // clipping would give 0.1
+}
+
+TEST(ScaleToBox, FullBoxIsTheIdentityAndAFlatBoxItsConstant) {
+  for (float a : {-1.0F, -0.37F, 0.0F, 0.123456F, 1.0F})
+    EXPECT_EQ(scale_to_box(-1.0, 1.0, a), static_cast<double>(a)) << a;  // exactly
+  for (float a : {-1.0F, 0.0F, 0.8F}) EXPECT_EQ(scale_to_box(0.0, 0.0, a), 0.0) << a;
+  for (float a : {-1.0F, 0.0F, 0.8F}) EXPECT_DOUBLE_EQ(scale_to_box(0.4, 0.4, a), 0.4) << a;
+}
+
+TEST(ScaleToBox, OutOfRangeOutputsSaturateAndNonFiniteOnesCountAsZero) {
+  EXPECT_DOUBLE_EQ(scale_to_box(-0.1, 0.3, 7.0F), 0.3);
+  EXPECT_DOUBLE_EQ(scale_to_box(-0.1, 0.3, -7.0F), -0.1);
+  EXPECT_DOUBLE_EQ(scale_to_box(-0.1, 0.3, std::numeric_limits<float>::quiet_NaN()), 0.1);
+  EXPECT_DOUBLE_EQ(scale_to_box(-0.1, 0.3, std::numeric_limits<float>::infinity()), 0.1);
+}
+
+TEST(ScaleToBox, WholeActionMapsEachCoordinateThroughItsOwnBounds) {
+  ActionBox box;
+  box.lo = {-1.0, -0.1, 0.0};
+  box.hi = {1.0, 0.1, 0.0};
+  const std::vector<float> a = {0.25F, -1.0F, 1.0F};
+  std::vector<double> u(3);
+  scale_to_box(box, a, u);
+  EXPECT_DOUBLE_EQ(u[0], 0.25);
+  EXPECT_DOUBLE_EQ(u[1], -0.1);
+  EXPECT_DOUBLE_EQ(u[2], 0.0);
+  std::vector<double> short_u(2);
+  EXPECT_THROW(scale_to_box(box, a, short_u), FamilyError);
 }
 
 }  // namespace

@@ -253,10 +253,10 @@ TEST_F(ValveFamilyTest, FeaturesFollowTheDocumentedLayout) {
   EXPECT_THROW(family_->features(s, wrong), FamilyError);
 }
 
-TEST_F(ValveFamilyTest, ActionIsTheReleased22DMappingClippedToTheTaskBox) {
+TEST_F(ValveFamilyTest, ActionIsTheReleased22DMappingScaledOntoTheTaskBox) {
   const observation_t obs = hand_arm_observation();
   std::vector<float> a(22, 0.5F);
-  a[0] = 3.0F;  // clipped to 1
+  a[0] = 3.0F;  // saturates at 1, the top of recenter's [-1, 1]
   const action_t r = family_->action(task("recenter"), obs, a, 0);
   ASSERT_EQ(r.n_hand, 16);
   EXPECT_NEAR(r.hand_q_target[0], 0.0 + 0.1, 1e-12);

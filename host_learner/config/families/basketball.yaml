@@ -24,6 +24,7 @@ hoop:
   rim_center_m: [0.125, 0.25, 0.35]  # target_site, world (0.80, 0.25, 0.35)
 
 # Action boxes: 22 numbers = 16 hand joints, ee x y z, ee rotation x y z (world). Omitted: [-1, 1].
+# The policy's [-1, 1] is scaled onto [box_lo, box_hi] (not clipped); lo = hi holds that value.
 # scripted_arm (the released pickup's optional scripted arm) is off, as in the released code.
 tasks:
   recenter:                       # reposition.py

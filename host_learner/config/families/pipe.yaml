@@ -28,6 +28,7 @@ fitting:
   inner_half_width_m: 0.028       # square tube, 8 mm clearance around the 0.02 m pipe
 
 # Action boxes: 22 numbers = 16 hand joints, ee x y z, ee rotation x y z (world). Omitted: [-1, 1].
+# The policy's [-1, 1] is scaled onto [box_lo, box_hi] (not clipped); lo = hi holds that value.
 # scripted_arm (the released pickup's optional scripted arm) is off, as in the released code.
 tasks:
   recenter:                       # reposition.py

@@ -8,6 +8,8 @@
 // Reset-free learning needs every task reachable from every other through declared edges:
 // TaskGraph::validate() refuses a family with a dead end, naming it. At run time a selection
 // outside the declared edges is an error (TaskGraph::check_transition).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -29,12 +31,24 @@ class FamilyError : public std::runtime_error {
 };
 
 // Where a task's actions may go: per action dimension a sub-box of [-1, 1] (the policy output is
-// clipped to it) and the action groups that follow (bit g <=> robot description action group g;
-// cleared groups hold, e.g. fingers frozen during insertion).
+// scaled onto it, scale_to_box) and the action groups that follow (bit g <=> robot description
+// action group g; cleared groups hold, e.g. fingers frozen during insertion).
 struct ActionBox {
   std::vector<double> lo, hi;  // act_dim() each, -1 <= lo <= hi <= 1
   int32_t enable_mask = 0;
 };
+
+// One coordinate of a policy output onto its box [lo, hi]: `a` clamped to [-1, 1] (a non-finite
+// value counts as 0), then u = lo + (a + 1) / 2 (hi - lo), so a = -1 gives lo, 1 gives hi and 0
+// the midpoint. Scaled, not clipped: clipping a box narrower than [-1, 1] made the rest of the
+// policy's range a plateau where the actor gets no gradient. [-1, 1] is the identity (exactly);
+// lo == hi is that constant.
+inline double scale_to_box(double lo, double hi, float a) {
+  const double v = std::isfinite(a) ? std::clamp(static_cast<double>(a), -1.0, 1.0) : 0.0;
+  return lo + (v + 1.0) / 2.0 * (hi - lo);
+}
+// Every coordinate: u[i] = scale_to_box(box.lo[i], box.hi[i], a[i]) (a, u of the box's size).
+void scale_to_box(const ActionBox& box, std::span<const float> a, std::span<double> u);
 
 class TaskGraph {
  public:
@@ -101,8 +115,9 @@ class TaskFamily {
   virtual int select(const TaskState& s) const = 0;
 
   virtual const ActionBox& action_box(int task) const = 0;
-  // The action_t for policy output `a` (act_dim values, clipped to the task's box) of `task`
-  // at step `phase_step` of its phase (scripted parts, such as the arm during pickup, use it).
+  // The action_t for policy output `a` (act_dim values, scaled onto the task's box,
+  // scale_to_box) of `task` at step `phase_step` of its phase (scripted parts, such as the arm
+  // during pickup, use it).
   virtual action_t action(int task, const observation_t& obs, std::span<const float> a,
                           int phase_step) const = 0;
 

@@ -208,10 +208,7 @@ action_t HandArmFamily::action(int task, const observation_t& obs, std::span<con
                       " values, got " + std::to_string(a.size()));
   }
   std::array<double, kActDim> u{};
-  for (std::size_t i = 0; i < u.size(); ++i) {
-    const double v = std::isfinite(a[i]) ? static_cast<double>(a[i]) : 0.0;
-    u[i] = std::clamp(v, box.lo[i], box.hi[i]);
-  }
+  scale_to_box(box, a, u);
   action_t out{};
   out.n_hand = kHandJoints;
   out.hand_q_target.assign(kHandJoints, 0.0);

@@ -1,4 +1,5 @@
-// TaskGraph (declared edges, their validation) and TaskFamily's task-name helpers.
+// TaskGraph (declared edges, their validation), TaskFamily's task-name helpers and the action
+// box map shared by every family (scale_to_box).
 #include <algorithm>
 #include <deque>
 
@@ -127,6 +128,15 @@ int TaskFamily::task_index(std::string_view name) const {
   for (const std::string& t : tasks) known += (known.empty() ? "" : ", ") + t;
   throw FamilyError("family '" + name_ + "': no task '" + std::string(name) + "' (tasks: " + known +
                     ")");
+}
+
+void scale_to_box(const ActionBox& box, std::span<const float> a, std::span<double> u) {
+  if (a.size() != box.lo.size() || u.size() != box.lo.size()) {
+    throw FamilyError("scale_to_box: the box has " + std::to_string(box.lo.size()) +
+                      " coordinates, the action " + std::to_string(a.size()) + " and the output " +
+                      std::to_string(u.size()));
+  }
+  for (std::size_t i = 0; i < a.size(); ++i) u[i] = scale_to_box(box.lo[i], box.hi[i], a[i]);
 }
 
 }  // namespace mtrf::host

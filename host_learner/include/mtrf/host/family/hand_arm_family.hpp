@@ -1,9 +1,9 @@
 #pragma once
 // What every hand-arm family (valve, pipe, lightbulb, basketball) shares on the 7-joint arm +
 // 16-joint hand robot (config/robots/dhand_sawyer.yaml): the arena frame, the observation
-// features, the 22-D action mapping of the released MTRF code (docs/design.md §10), the per-task action
-// boxes and enable masks, and a scripted arm for the phases whose arm the policy does not move.
-// A derived family adds its tasks' rewards, success predicates and selection function.
+// features, the 22-D action mapping of the released MTRF code (docs/design.md §10), the per-task
+// action boxes and enable masks, and a scripted arm for the phases whose arm the policy does not
+// move. A derived family adds its tasks' rewards, success predicates and selection function.
 //
 // YAML keys read here (FamilyConfig; every one appears in constants_json()):
 //   robot_file, scene_file                 paths relative to the source tree
@@ -14,7 +14,8 @@
 //   action.max_ee_delta_m                  ee position target = measured + a * this (per axis)
 //   action.max_ee_rotation_rad             ee rotation delta = a * this (per world axis)
 //   tasks.<task>.enable: [arm, finger_ff, ...]   groups the policy moves (ActionBox.enable_mask)
-//   tasks.<task>.box_lo / box_hi           optional, 22 numbers each, default -1 / 1
+//   tasks.<task>.box_lo / box_hi           optional, 22 numbers each, default -1 / 1: the
+//                                          policy's [-1, 1] is scaled onto [box_lo, box_hi]
 //   tasks.<task>.scripted_arm              optional: {down_z_m, up_z_m, down_fraction}, see below
 //
 // Observation features (kObsDim = 33), all from TaskState in the arena frame:
@@ -22,7 +23,7 @@
 //   [6..8]   cos(object XYZ Euler)              [9..11] hand (palm site) position
 //   [12, 13] sin, cos of the wrist roll (wrist_roll_rad)        [14..29] 16 hand joint positions
 //   [30..32] object minus hand position
-// Action (kActDim = 22, each in [-1, 1], then clipped to the task's box), as the released code:
+// Action (kActDim = 22, each in [-1, 1], then scaled onto the task's box), as the released code:
 //   [0..15]  hand joint position deltas, order ff_j0..3, mf_j0..3, rf_j0..3, th_j0..3
 //   [16..18] end-effector position delta, world x, y, z
 //   [19..21] end-effector rotation delta, a rotation vector in the world frame
