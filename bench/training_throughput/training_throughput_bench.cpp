@@ -197,7 +197,10 @@ Training train(const std::string& family, const fs::path& run, int steps,
   o.lcm_url = kUrl;
   o.no_auth = true;
   o.steps = steps;
-  o.initial_random_steps = 0;  // updates from the 256th transition of each task on
+  // Every step acts from its network (what the figures measure) and updates from the 256th
+  // transition of each task on: no warm-up of either kind.
+  o.random_steps = -1;
+  o.initial_random_steps = 0;
   o.summary_every = 250;
   o.checkpoint_every = 1000;
   o.eval_every = steps;  // one pass at the end, 5 trials per task

@@ -100,7 +100,7 @@ TEST(DatagramLoss, LockstepTrainingRidesThroughDroppedAndDuplicatedObsAndActions
                          run.string(),
                          "--steps",
                          std::to_string(kSteps),
-                         "--initial-random-steps",
+                         "--random-steps",
                          "50",
                          "--checkpoint-every",
                          "1000",

@@ -93,7 +93,7 @@ TEST(Evaluation, RestoresArchivedStartsSafelyAndReportsEveryRestore) {
                            run.string(),
                            "--steps",
                            "300",
-                           "--initial-random-steps",
+                           "--random-steps",
                            "50",
                            "--checkpoint-every",
                            "100",

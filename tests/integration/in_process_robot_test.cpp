@@ -10,8 +10,8 @@
 // - while it trains, its STATE, CTRL_STATUS, OBS and TRAINING reach a listener on the UDP
 //   multicast group (what lcm-spy and lcm-log see), and none of its ACTION, COMMAND or
 //   SIM_COMMAND do;
-// - with --random-steps, a policy trains from its first batch instead of waiting for a warm-up
-//   of its own.
+// - by default (the run-level warm-up) a policy trains from its first batch instead of waiting
+//   for a warm-up of its own (--random-steps -1).
 
 #include <atomic>
 #include <cmath>
@@ -160,7 +160,8 @@ std::string file_bytes(const fs::path& p) {
 }
 
 int train_in_process(const fs::path& run, const std::string& log_name,
-                     std::vector<std::string> random = {"--initial-random-steps", "50"}) {
+                     std::vector<std::string> extra = {"--random-steps", "50"},
+                     const std::string& steps = "300") {
   std::vector<std::string> argv = {MTRF_HOST_LEARNER,
                                    "train",
                                    "--family",
@@ -170,7 +171,7 @@ int train_in_process(const fs::path& run, const std::string& log_name,
                                    "--run-dir",
                                    run.string(),
                                    "--steps",
-                                   "300",
+                                   steps,
                                    "--seed",
                                    "5",
                                    "--checkpoint-every",
@@ -184,7 +185,7 @@ int train_in_process(const fs::path& run, const std::string& log_name,
                                    "in-process",
                                    "--sac-config",
                                    kRoot + "/tests/integration/fixtures/small_sac.yaml"};
-  argv.insert(argv.end(), random.begin(), random.end());
+  argv.insert(argv.end(), extra.begin(), extra.end());
   testing::Process host(argv, testing::log_path(log_name));
   const int rc = host.wait_exit(180s);
   if (rc != 0) ADD_FAILURE() << host.log();
@@ -248,17 +249,18 @@ std::vector<double> updates_per_step(const fs::path& run) {
   return out;
 }
 
-// --random-steps 50: the run's first 50 steps are random, then the policy acts from its network
-// and trains from its first batch (32 transitions here), although each policy's own warm-up
-// (--initial-random-steps 1000) would hold it back for the whole 300-step run.
-TEST(InProcessRobot, RunLevelRandomStepsLetAPolicyTrainFromItsFirstBatch) {
+// By default the run's first 1000 steps are random (the whole 300-step run here), and no policy
+// waits for a warm-up of its own: each trains from its first batch (32 transitions here). With
+// the per-policy warm-up (--random-steps -1 --initial-random-steps 1000) it would wait the whole
+// run.
+TEST(InProcessRobot, RunLevelWarmUpByDefaultLetsAPolicyTrainFromItsFirstBatch) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
   const fs::path own = testing::fresh_run_dir("inproc_own"),
                  run = testing::fresh_run_dir("inproc_run");
-  ASSERT_EQ(train_in_process(own, "inproc_own", {"--initial-random-steps", "1000"}), 0);
-  ASSERT_EQ(train_in_process(run, "inproc_run",
-                             {"--initial-random-steps", "1000", "--random-steps", "50"}),
+  ASSERT_EQ(train_in_process(own, "inproc_own",
+                             {"--random-steps", "-1", "--initial-random-steps", "1000"}),
             0);
+  ASSERT_EQ(train_in_process(run, "inproc_run", {}), 0);
   const std::vector<double> waited = updates_per_step(own), trained = updates_per_step(run);
   ASSERT_EQ(waited.size(), 3U);
   ASSERT_EQ(trained.size(), 3U);

@@ -53,7 +53,7 @@ std::unique_ptr<testing::Process> start_controller(const std::string& tag) {
 std::unique_ptr<testing::Process> start_host(const fs::path& run, const std::string& tag) {
   return std::make_unique<testing::Process>(
       std::vector<std::string>{MTRF_HOST_LEARNER, "train", "--family", "pincer", "--run-dir",
-                               run.string(), "--steps", "100000", "--initial-random-steps", "50",
+                               run.string(), "--steps", "100000", "--random-steps", "50",
                                "--checkpoint-every", "100", "--replay-capacity", "20000",
                                "--no-auth", "--lcm-url", testing::kUrl, "--sac-config",
                                kRoot + "/tests/integration/fixtures/small_sac.yaml"},

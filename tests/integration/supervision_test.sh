@@ -25,7 +25,7 @@ wait_for() {
 lines() { wc -l <"$1"; }
 
 "$root/scripts/run-sim" --stack processes --steps 1500 --run-dir "$run" --eval-trials 0 --no-render \
-  -- --initial-random-steps 50 --checkpoint-every 100 --sac-config \
+  -- --random-steps 50 --checkpoint-every 100 --sac-config \
   "$root/tests/integration/fixtures/small_sac.yaml" >"$out" 2>&1 &
 sim_pid=$!
 wait_for "$out" "train: step 200/" 120

@@ -98,7 +98,7 @@ class Stack {
                                      run.string(),
                                      "--steps",
                                      std::to_string(steps),
-                                     "--initial-random-steps",
+                                     "--random-steps",
                                      "50",
                                      "--checkpoint-every",
                                      "100",

@@ -83,12 +83,14 @@ int main(int argc, char** argv) {
   t->add_option("--auth-key", o.key_path, "HMAC key file (mode 0600)");
   t->add_flag("--no-auth", o.no_auth, "send unauthenticated messages (sim only)");
   t->add_option("--random-steps", o.random_steps,
-                "uniform random actions for the run's first N steps, whatever task runs; then "
-                "every policy acts from its network and trains once its pool holds a batch "
-                "(-1: each policy's own first --initial-random-steps)")
+                "run-level warm-up: uniform random actions for the run's first N steps, whatever "
+                "task runs; then every policy acts from its network the first time it is chosen "
+                "and trains once its pool holds a batch. -1: the per-policy warm-up instead (each "
+                "policy's own first --initial-random-steps transitions random and untrained)")
       ->capture_default_str();
   t->add_option("--initial-random-steps", o.initial_random_steps,
-                "uniform random actions per policy before it acts (-1: the SAC config's)");
+                "per-policy warm-up, with --random-steps -1 only: random transitions per policy "
+                "before it acts and trains (-1: the SAC config's)");
   t->add_option("--checkpoint-every", o.checkpoint_every, "steps between checkpoints")
       ->capture_default_str();
   t->add_option("--summary-every", o.summary_every, "steps between summary lines")
@@ -156,6 +158,13 @@ int main(int argc, char** argv) {
   if (!t->parsed()) return 0;  // the tools ran in their callbacks
   if (o.no_auth == !o.key_path.empty()) {
     std::fprintf(stderr, "host_learner: choose --auth-key FILE or, for sim, --no-auth\n");
+    return 2;
+  }
+  if (o.random_steps >= 0 && o.initial_random_steps > 0) {
+    std::fprintf(stderr,
+                 "host_learner: --initial-random-steps is the per-policy warm-up: it needs "
+                 "--random-steps -1 (the run-level warm-up is --random-steps %lld)\n",
+                 static_cast<long long>(o.random_steps));
     return 2;
   }
   o.robots = split_commas(robots);

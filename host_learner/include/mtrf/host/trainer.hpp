@@ -33,12 +33,15 @@ struct TrainOptions {
   LocalRobotFactory local_robot;
   std::int64_t steps = 3000;  // policy steps of all robots together
   std::uint64_t seed = 1;
-  std::int64_t initial_random_steps = -1;  // per policy; -1: the SAC config's
-  // >= 0: the run's first random_steps policy steps act uniformly at random, whichever task
-  // runs, and no policy waits for a warm-up of its own (initial_random_steps is then 0): after
-  // them every policy acts from its network the first time it is chosen and trains as soon as
-  // its pool holds a batch. -1: each policy's own first initial_random_steps are random.
-  std::int64_t random_steps = -1;
+  // The run-level warm-up (the default): the run's first random_steps policy steps act
+  // uniformly at random, whichever task runs, and no policy waits for a warm-up of its own (the
+  // SAC config's initial_random_steps is then 0): after them every policy acts from its network
+  // the first time it is chosen and trains as soon as its pool holds a batch. -1: a warm-up per
+  // policy instead (softlearning's single-task order, per policy): each policy's own first
+  // initial_random_steps stored transitions random and untrained (a policy first chosen late
+  // waits for them then).
+  std::int64_t random_steps = 1000;
+  std::int64_t initial_random_steps = -1;  // per policy, with random_steps -1; -1: the SAC config's
   std::int64_t checkpoint_every = 1000;
   std::int64_t summary_every = 500;
   std::int64_t replay_capacity = 200'000;  // per policy; fixed for a run folder

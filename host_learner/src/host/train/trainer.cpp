@@ -129,6 +129,13 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
     std::fprintf(stderr, "train: resumed from %s at step %lld\n", latest->c_str(),
                  static_cast<long long>(state_.env_steps));
   }
+  if (o_.random_steps >= 0) {
+    std::fprintf(stderr, "train: warm-up: the run's first %lld steps random, none per policy\n",
+                 static_cast<long long>(o_.random_steps));
+  } else {
+    std::fprintf(stderr, "train: warm-up: each policy's first %lld transitions random\n",
+                 static_cast<long long>(sac.initial_random_steps));
+  }
   metrics_ = std::make_unique<RunMetrics>(folder_.metrics_path().string(), names, o_.success_window,
                                           o_.steps, state_.env_steps);
   stats_ = msg::make_training_stats(names);
@@ -435,6 +442,8 @@ bool Trainer::should_abort(RobotRun& r) {
   const int reset = schedule_->reset_slot();
   if (reset < 0 || r.slot != schedule_->forward_slot() || !std::isfinite(o_.abort_q)) return false;
   sac::SacLearner& rl = policies_->learner(reset);
+  // An untrained critic says nothing about recovery: no abort before it has learned.
+  if (state_.env_steps < o_.random_steps || rl.agent().updates() == 0) return false;
   if (rl.env_steps() < rl.agent().config().initial_random_steps) return false;
   rl.act_deterministic(r.f, r.a_probe);
   return rl.q_value(r.f, r.a_probe) < o_.abort_q;
