@@ -86,6 +86,23 @@ TEST(RunMetrics, SummaryCarriesTheLinkCountsOfTheHost) {
   fs::remove(path);
 }
 
+TEST(RunMetrics, SummaryCarriesEveryTasksTemperature) {
+  const fs::path path = fs::temp_directory_path() / ("mtrf_metrics4_" + std::to_string(getpid()));
+  fs::remove(path);
+  {
+    RunMetrics m(path.string(), {"grasp", "fill"}, 4, 1000, 0);
+    RunState s;
+    s.env_steps = 500;
+    m.summary(s, {300, 200}, {}, 0, {}, {0.71, 1.0});
+    EXPECT_THROW(m.summary(s, {300, 200}, {}, 0, {}, {0.5}), std::invalid_argument);
+  }
+  const auto l = lines(path);
+  ASSERT_EQ(l.size(), 1U);
+  EXPECT_DOUBLE_EQ(l[0]["alpha"]["grasp"].as<double>(), 0.71);
+  EXPECT_DOUBLE_EQ(l[0]["alpha"]["fill"].as<double>(), 1.0);
+  fs::remove(path);
+}
+
 TEST(RunMetrics, SuccessRateIsUndefinedBeforeATaskRan) {
   const fs::path path = fs::temp_directory_path() / ("mtrf_metrics2_" + std::to_string(getpid()));
   RunMetrics m(path.string(), {"grasp"}, 4, 1000, 0);

@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
   t->add_option("--initial-random-steps", o.initial_random_steps,
                 "per-policy warm-up, with --random-steps -1 only: random transitions per policy "
                 "before it acts and trains (-1: the SAC config's)");
+  t->add_option("--initial-alpha", o.initial_alpha,
+                "initial SAC temperature of every policy (default: the SAC config's)");
+  t->add_option("--alpha-lr", o.alpha_lr,
+                "Adam learning rate of the temperature (default: the SAC config's)");
   t->add_option("--checkpoint-every", o.checkpoint_every, "steps between checkpoints")
       ->capture_default_str();
   t->add_option("--summary-every", o.summary_every, "steps between summary lines")

@@ -9,7 +9,8 @@
 //    learned, skipped, link{observations_missed, observation_duplicates, actions_not_applied,
 //    resumes}, tasks,
 //    success_rate{task: rate over the last `window` phases}, task_frequency{task: share of the
-//    phases since the last summary}, buffer{task: transitions}}   every summary_every steps
+//    phases since the last summary}, buffer{task: transitions}, alpha{task: temperature}}
+//                                                             every summary_every steps
 //   {"type":"stopped", env_step, reason}                     a robot faulted or went silent
 #include <chrono>
 #include <cmath>
@@ -52,10 +53,11 @@ class RunMetrics {
              std::int64_t target_steps, std::int64_t start_steps);
 
   void phase(const PhaseRecord& p, std::int64_t resets_used);
-  // `link`: every robot's LinkCounts summed, `resumes`: HOLDs resumed (robot_env.hpp).
+  // `link`: every robot's LinkCounts summed, `resumes`: HOLDs resumed (robot_env.hpp),
+  // `alphas`: each slot's SAC temperature (empty: none written; else one per slot).
   void summary(const RunState& s, const std::vector<std::int64_t>& buffer_sizes,
                const LinkCounts& link = {}, std::int64_t resumes = 0,
-               const StepTimeSplit& split = {});
+               const StepTimeSplit& split = {}, const std::vector<double>& alphas = {});
   void stopped(std::int64_t env_step, const std::string& reason);
   // One line on stderr: steps, steps/s, current task, per-task success over the window, ETA.
   void progress(std::int64_t env_step, int current_slot) const;

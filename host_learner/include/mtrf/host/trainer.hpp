@@ -42,6 +42,10 @@ struct TrainOptions {
   // waits for them then).
   std::int64_t random_steps = 1000;
   std::int64_t initial_random_steps = -1;  // per policy, with random_steps -1; -1: the SAC config's
+  // The SAC config's initial temperature and the temperature's Adam learning rate, overridden
+  // when >= 0 (and then validated: > 0); negative: the config's.
+  double initial_alpha = -1;
+  double alpha_lr = -1;
   std::int64_t checkpoint_every = 1000;
   std::int64_t summary_every = 500;
   std::int64_t replay_capacity = 200'000;  // per policy; fixed for a run folder

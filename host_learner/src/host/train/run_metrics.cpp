@@ -64,8 +64,8 @@ double RunMetrics::success_rate(int slot) const {
 }
 
 void RunMetrics::summary(const RunState& s, const std::vector<std::int64_t>& buffer_sizes,
-                         const LinkCounts& link, std::int64_t resumes,
-                         const StepTimeSplit& split) {
+                         const LinkCounts& link, std::int64_t resumes, const StepTimeSplit& split,
+                         const std::vector<double>& alphas) {
   const auto now = std::chrono::steady_clock::now();
   const double dt = std::chrono::duration<double>(now - last_summary_time_).count();
   const double rate = dt > 0 ? static_cast<double>(s.env_steps - last_summary_step_) / dt : 0;
@@ -99,7 +99,17 @@ void RunMetrics::summary(const RunState& s, const std::vector<std::int64_t>& buf
   o << "}, \"buffer\": {";
   for (std::size_t i = 0; i < names_.size(); ++i)
     o << (i ? ", " : "") << json_string(names_[i]) << ": " << buffer_sizes[i];
-  o << "}}";
+  o << "}";
+  if (!alphas.empty()) {
+    if (alphas.size() != names_.size())
+      throw std::invalid_argument("RunMetrics::summary: " + std::to_string(alphas.size()) +
+                                  " temperatures for " + std::to_string(names_.size()) + " tasks");
+    o << ", \"alpha\": {";
+    for (std::size_t i = 0; i < names_.size(); ++i)
+      o << (i ? ", " : "") << json_string(names_[i]) << ": " << number(alphas[i]);
+    o << "}";
+  }
+  o << "}";
   line(o.str());
   last_summary_step_ = s.env_steps;
   last_summary_time_ = now;

@@ -122,6 +122,8 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
   if (o_.initial_random_steps >= 0) sac.initial_random_steps = o_.initial_random_steps;
   if (o_.random_steps >= 0) sac.initial_random_steps = 0;
   if (o_.replay_capacity > 0) sac.replay_capacity = o_.replay_capacity;
+  if (o_.initial_alpha >= 0) sac.initial_alpha = static_cast<float>(o_.initial_alpha);
+  if (o_.alpha_lr >= 0) sac.alpha_lr = static_cast<float>(o_.alpha_lr);
   policies_ = std::make_unique<Policies>(*schedule_, folder_, sac, RndConfig{});
   if (auto latest = folder_.latest_checkpoint()) {
     policies_->load(*latest);
@@ -130,12 +132,14 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
                  static_cast<long long>(state_.env_steps));
   }
   if (o_.random_steps >= 0) {
-    std::fprintf(stderr, "train: warm-up: the run's first %lld steps random, none per policy\n",
+    std::fprintf(stderr, "train: warm-up: the run's first %lld steps random, none per policy",
                  static_cast<long long>(o_.random_steps));
   } else {
-    std::fprintf(stderr, "train: warm-up: each policy's first %lld transitions random\n",
+    std::fprintf(stderr, "train: warm-up: each policy's first %lld transitions random",
                  static_cast<long long>(sac.initial_random_steps));
   }
+  std::fprintf(stderr, "; initial alpha %g, alpha lr %g\n", static_cast<double>(sac.initial_alpha),
+               static_cast<double>(sac.alpha_lr));
   metrics_ = std::make_unique<RunMetrics>(folder_.metrics_path().string(), names, o_.success_window,
                                           o_.steps, state_.env_steps);
   stats_ = msg::make_training_stats(names);
@@ -515,8 +519,16 @@ void Trainer::summarise() {
   if (state_.env_steps == last_summary_step_) return;
   last_summary_step_ = state_.env_steps;
   std::vector<std::int64_t> sizes;
-  for (int s = 0; s < policies_->size(); ++s)
+  std::vector<double> alphas;
+  std::string alpha_text;
+  for (int s = 0; s < policies_->size(); ++s) {
     sizes.push_back(policies_->learner(s).replay().size());
+    alphas.push_back(policies_->learner(s).agent().alpha());
+    char one[96];
+    std::snprintf(one, sizeof one, " %s %.3g",
+                  schedule_->slots()[static_cast<std::size_t>(s)].name.c_str(), alphas.back());
+    alpha_text += one;
+  }
   StepTimeSplit split;
   if (times_.steps > 0) {
     const double per_step_ms = 1000.0 / static_cast<double>(times_.steps);
@@ -530,12 +542,12 @@ void Trainer::summarise() {
     split.checkpoint_ms = 1000.0 * times_.checkpoint_s / static_cast<double>(times_.checkpoints);
   split.eval_s = times_.eval_s;
   times_ = StepTimes{};
-  metrics_->summary(state_, sizes, link_counts(), resumes(), split);
+  metrics_->summary(state_, sizes, link_counts(), resumes(), split, alphas);
   std::fprintf(stderr,
-               "train: step %lld: per step %.2f ms waiting for the robot, %.2f ms updating, "
-               "%.2f ms the rest\n",
+               "train: step %lld: per step %.2f ms waiting for the robot, %.2f ms updating "
+               "(%.2f updates), %.2f ms the rest; alpha%s\n",
                static_cast<long long>(state_.env_steps), split.robot_ms, split.update_ms,
-               split.other_ms);
+               split.updates_per_step, split.other_ms, alpha_text.c_str());
 }
 
 LinkCounts Trainer::link_counts() const {
