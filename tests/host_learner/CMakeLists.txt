@@ -33,8 +33,8 @@ target_include_directories(sac_learning_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 mtrf_add_gtest(rnd_tests SOURCES rnd_test.cpp LIBS mtrf::host mtrf::sac GTest::gmock LABELS unit)
 target_include_directories(rnd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
-# Training (issue 7): run folder, schedule of the methods, metrics.
-foreach(name run_folder schedule run_metrics)
+# Training (issue 7): run folder, schedule of the methods, metrics, where a transition is stored.
+foreach(name run_folder schedule run_metrics policies)
   mtrf_add_gtest(host_${name}_tests SOURCES ${name}_test.cpp LIBS mtrf::host yaml-cpp LABELS unit)
 endforeach()
 

@@ -152,6 +152,30 @@ TEST_F(BasketballFamilyTest, LiftsNarrowXyBoxIsScaledOntoThePolicysWholeRange) {
   EXPECT_NEAR(family_->action(T::kRecenter, obs, a, 0).ee_pos_target[0], 0.6 + 0.5 * step_m, 1e-12);
 }
 
+// Data sharing: lift's slow x, y is a command recenter can give (its box is wider); recenter's is
+// one lift can give only when it is inside lift's box and rotates about none of lift's held axes.
+TEST_F(BasketballFamilyTest, LiftAndRecenterOutputsAreRelabelledThroughTheirBoxes) {
+  std::vector<float> lift(22, 0.0F), out(22);
+  lift[16] = 1.0F;   // x: +0.1 of the step
+  lift[17] = -0.5F;  // y: -0.05
+  lift[21] = 0.7F;   // lift holds the z rotation at 0: any output commands 0
+  ASSERT_TRUE(family_->relabel_action(T::kLift, lift, T::kRecenter, out));
+  EXPECT_NEAR(out[16], 0.1F, 1e-6);
+  EXPECT_NEAR(out[17], -0.05F, 1e-6);
+  EXPECT_EQ(out[21], 0.0F);  // recenter's z rotation is free: the command 0 is its output 0
+  EXPECT_EQ(out[0], 0.0F);   // hand joints: the same box, the output unchanged
+
+  std::vector<float> recenter(22, 0.0F);
+  recenter[16] = 0.05F;
+  ASSERT_TRUE(family_->relabel_action(T::kRecenter, recenter, T::kLift, out));
+  EXPECT_NEAR(out[16], 0.5F, 1e-6);
+  recenter[16] = 0.5F;  // beyond lift's 0.1
+  EXPECT_FALSE(family_->relabel_action(T::kRecenter, recenter, T::kLift, out));
+  recenter[16] = 0.0F;
+  recenter[21] = 0.3F;  // a z rotation lift holds at 0
+  EXPECT_FALSE(family_->relabel_action(T::kRecenter, recenter, T::kLift, out));
+}
+
 TEST_F(BasketballFamilyTest, SelectionFollowsTheReleasedBasketGraph) {
   // Under the hoop (0.28 m from the centre): recenter; after a failed recenter: perturb.
   EXPECT_EQ(family_->select(at({0.125, 0.25, 0.045}, {}, "dunk")), T::kRecenter);

@@ -1,7 +1,8 @@
 // Specification of TaskGraph (host_learner/src/host/family/task_graph.cpp) and the family
 // registry (families.cpp): reset-free training refuses a graph with a dead end and names it; a
 // transition outside the declared edges is an error; every shipped family loads. And the action
-// box map every family shares: a policy output is scaled onto its task's box, never clipped.
+// box map every family shares: a policy output is scaled onto its task's box, never clipped, and
+// data sharing re-expresses one task's output as another's only where that task can command it.
 #include <cmath>
 #include <limits>
 #include <string>
@@ -154,6 +155,75 @@ TEST(ScaleToBox, WholeActionMapsEachCoordinateThroughItsOwnBounds) {
   EXPECT_DOUBLE_EQ(u[2], 0.0);
   std::vector<double> short_u(2);
   EXPECT_THROW(scale_to_box(box, a, short_u), FamilyError);
+}
+
+// Three tasks with two action coordinates: `full` [-1, 1]^2, `narrow` x in [-0.1, 0.1] with y
+// held at 0, and `other_mask` the full box moving another action group.
+class BoxFamily final : public TaskFamily {
+ public:
+  BoxFamily() : TaskFamily("boxes", TaskGraph({"full", "narrow", "other_mask"}, {})) {
+    boxes_.resize(3);
+    boxes_[0] = {{-1.0, -1.0}, {1.0, 1.0}, 1};
+    boxes_[1] = {{-0.1, 0.0}, {0.1, 0.0}, 1};
+    boxes_[2] = {{-1.0, -1.0}, {1.0, 1.0}, 2};
+  }
+  std::string robot_file() const override { return ""; }
+  std::string scene_file() const override { return ""; }
+  std::vector<std::string> columns() const override { return {}; }
+  std::string constants_json() const override { return "{}"; }
+  int obs_dim() const override { return 1; }
+  int act_dim() const override { return 2; }
+  void features(const TaskState&, std::span<float> out) const override { out[0] = 0; }
+  TaskState state(const observation_t&, const SceneBodies&) const override { return {}; }
+  double reward(int, const TaskState&) const override { return 0; }
+  bool success(int, const TaskState&) const override { return false; }
+  bool is_perturbation(int) const override { return false; }
+  int forward_task() const override { return 0; }
+  int select(const TaskState&) const override { return 0; }
+  const ActionBox& action_box(int task) const override {
+    return boxes_.at(static_cast<std::size_t>(task));
+  }
+  action_t action(int, const observation_t&, std::span<const float>, int) const override {
+    return {};
+  }
+
+ private:
+  std::vector<ActionBox> boxes_;
+};
+
+TEST(RelabelAction, SameBoxGivesTheOutputBackUnchanged) {
+  const BoxFamily f;
+  const std::vector<float> a = {0.3F, -0.7F};
+  std::vector<float> out(2);
+  ASSERT_TRUE(f.relabel_action(0, a, 0, out));
+  EXPECT_EQ(out, a);
+}
+
+TEST(RelabelAction, ANarrowBoxCommandIsTheFullBoxOutputThatCommandsTheSame) {
+  const BoxFamily f;
+  // narrow: x = 0.5 -> command 0.05, y held at 0. The full box commands that with (0.05, 0).
+  std::vector<float> out(2);
+  ASSERT_TRUE(f.relabel_action(1, std::vector<float>{0.5F, 0.9F}, 0, out));
+  EXPECT_NEAR(out[0], 0.05F, 1e-7);
+  EXPECT_EQ(out[1], 0.0F);
+}
+
+TEST(RelabelAction, AFullBoxCommandInsideTheNarrowBoxIsScaledUpToIt) {
+  const BoxFamily f;
+  std::vector<float> out(2);
+  // (0.05, 0) is inside narrow's box: its output is (0.5, 0); y is held, so 0 stands for any.
+  ASSERT_TRUE(f.relabel_action(0, std::vector<float>{0.05F, 0.0F}, 1, out));
+  EXPECT_NEAR(out[0], 0.5F, 1e-6);
+  EXPECT_EQ(out[1], 0.0F);
+}
+
+TEST(RelabelAction, ACommandTheOtherTaskCannotGiveIsNotRelabelled) {
+  const BoxFamily f;
+  std::vector<float> out(2);
+  EXPECT_FALSE(f.relabel_action(0, std::vector<float>{0.5F, 0.0F}, 1, out));  // x beyond 0.1
+  EXPECT_FALSE(f.relabel_action(0, std::vector<float>{0.0F, 0.2F}, 1, out));  // y not held at 0
+  EXPECT_FALSE(f.relabel_action(0, std::vector<float>{0.0F, 0.0F}, 2, out));  // another group
+  EXPECT_THROW(f.relabel_action(0, std::vector<float>{0.0F}, 1, out), FamilyError);
 }
 
 }  // namespace

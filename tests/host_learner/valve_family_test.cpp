@@ -291,6 +291,23 @@ TEST_F(ValveFamilyTest, LiftScriptsTheArmDownThenUpWhileThePolicyMovesTheFingers
   EXPECT_NEAR(up.hand_q_target[4], 0.04 + 0.1, 1e-12);
 }
 
+// Data sharing between valve tasks: lift's arm follows its script, not the policy, so nothing
+// it does is an output of another task (nor theirs of lift); flip_up holds the y, z rotation
+// that recenter moves, so recenter's output is flip_up's only with those at 0.
+TEST_F(ValveFamilyTest, RelabellingNeedsTheSameScriptAndACommandInsideTheOtherBox) {
+  std::vector<float> a(22, 0.2F), out(22);
+  EXPECT_FALSE(family_->relabel_action(task("lift"), a, task("recenter"), out));
+  EXPECT_FALSE(family_->relabel_action(task("recenter"), a, task("lift"), out));
+  EXPECT_FALSE(family_->relabel_action(task("recenter"), a, task("flip_up"), out));
+  ASSERT_TRUE(family_->relabel_action(task("flip_up"), a, task("recenter"), out));
+  EXPECT_EQ(out[19], 0.2F);  // x rotation: the same box
+  EXPECT_EQ(out[20], 0.0F);  // flip_up commanded 0 about y whatever its output
+  a[20] = 0.0F;
+  a[21] = 0.0F;
+  ASSERT_TRUE(family_->relabel_action(task("recenter"), a, task("flip_up"), out));
+  EXPECT_EQ(out, a);
+}
+
 TEST(HandArmGroups, MatchTheRobotDescription) {
   const robot::Description d =
       robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/dhand_sawyer.yaml");

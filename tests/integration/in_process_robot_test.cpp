@@ -11,8 +11,12 @@
 //   multicast group (what lcm-spy and lcm-log see), and none of its ACTION, COMMAND or
 //   SIM_COMMAND do;
 // - by default (the run-level warm-up) a policy trains from its first batch instead of waiting
-//   for a warm-up of its own (--random-steps -1).
+//   for a warm-up of its own (--random-steps -1);
+// - with --share-data every task's policy stores every learnable transition (the same
+//   observations, its own rewards) and trains on it every step, deterministically for a seed,
+//   and a resumed run keeps each buffer at one transition per learned step.
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -30,8 +34,11 @@
 #include "host_fixture.hpp"
 #include "mtrf/host/in_process_robots.hpp"
 #include "mtrf/host/robot_env.hpp"
+#include "mtrf/host/run_folder.hpp"
+#include "mtrf/host/task_family.hpp"
 #include "mtrf/msg/messages.hpp"
 #include "mtrf/robot_description/loader.hpp"
+#include "mtrf/sac/replay_buffer.hpp"
 #include "process.hpp"
 #include "run_dir.hpp"
 
@@ -267,6 +274,74 @@ TEST(InProcessRobot, RunLevelWarmUpByDefaultLetsAPolicyTrainFromItsFirstBatch) {
   for (double u : waited) EXPECT_EQ(u, 0.0) << "a policy trained inside its own warm-up";
   // From the 32nd transition of a task's pool on, each of its steps earns an update.
   for (double u : trained) EXPECT_GT(u, 0.5) << "the policy did not train from its first batch";
+}
+
+// Every task's replay buffer of a pincer run (the run's default capacity).
+std::vector<sac::ReplayBuffer> task_buffers(const fs::path& run, const host::TaskFamily& f) {
+  std::vector<sac::ReplayBuffer> out;
+  for (int t = 0; t < f.num_tasks(); ++t) {
+    out.push_back(sac::ReplayBuffer::open_file((run / (f.task_name(t) + ".replay")).string(),
+                                               f.obs_dim(), f.act_dim(), 200'000));
+  }
+  return out;
+}
+
+std::int64_t learned_transitions(const fs::path& run) {
+  return host::RunFolder::load_state(*host::RunFolder(run).latest_checkpoint()).learned_transitions;
+}
+
+// --share-data on the pincer (its tasks share one action box, so every transition is every
+// task's): every task's buffer holds every learned transition, the same observations in the same
+// order, each with its own task's reward; every policy trains every step (about one update per
+// task and step once the pools hold a batch); two runs of a seed store and learn the same; a
+// resumed run goes on with one transition per learned step in each buffer.
+TEST(InProcessRobot, SharedDataTrainsEveryTaskPolicyOnEveryTransition) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+  const auto family = host::make_family("pincer", kRoot + "/host_learner/config/families");
+  const fs::path a = testing::fresh_run_dir("inproc_share_a"),
+                 b = testing::fresh_run_dir("inproc_share_b");
+  const std::vector<std::string> share = {"--random-steps", "50", "--share-data"};
+  ASSERT_EQ(train_in_process(a, "inproc_share_a", share, "200"), 0);
+  ASSERT_EQ(train_in_process(b, "inproc_share_b", share, "200"), 0);
+
+  const fs::path checkpoint_a = *host::RunFolder(a).latest_checkpoint(),
+                 checkpoint_b = *host::RunFolder(b).latest_checkpoint();
+  for (int t = 0; t < family->num_tasks(); ++t) {
+    const std::string replay = family->task_name(t) + ".replay";
+    EXPECT_TRUE(file_bytes(a / replay) == file_bytes(b / replay)) << replay << " differs";
+    const std::string agent = family->task_name(t) + ".agent";
+    EXPECT_TRUE(file_bytes(checkpoint_a / agent) == file_bytes(checkpoint_b / agent))
+        << agent << " differs";
+  }
+  const std::int64_t learned = learned_transitions(a);
+  EXPECT_GT(learned, 150);
+  {
+    const std::vector<sac::ReplayBuffer> buffers = task_buffers(a, *family);
+    bool relabelled = false;
+    for (const sac::ReplayBuffer& r : buffers) ASSERT_EQ(r.size(), learned) << r.path();
+    for (std::int64_t i = 0; i < learned; ++i) {
+      const sac::TransitionView first = buffers[0].at(i);
+      for (std::size_t t = 1; t < buffers.size(); ++t) {
+        const sac::TransitionView other = buffers[t].at(i);
+        ASSERT_TRUE(
+            std::equal(first.obs.begin(), first.obs.end(), other.obs.begin()) &&
+            std::equal(first.next_obs.begin(), first.next_obs.end(), other.next_obs.begin()) &&
+            std::equal(first.action.begin(), first.action.end(), other.action.begin()))
+            << "transition " << i << " of task " << t;
+        relabelled = relabelled || other.reward != first.reward;
+      }
+    }
+    EXPECT_TRUE(relabelled) << "every task stored the same rewards";
+  }
+  const std::vector<double> updates = updates_per_step(a);
+  ASSERT_EQ(updates.size(), 2U);
+  EXPECT_GT(updates.back(), family->num_tasks() - 0.5) << "not every policy trained every step";
+
+  ASSERT_EQ(train_in_process(a, "inproc_share_resumed", share, "300"), 0);
+  const std::int64_t resumed = learned_transitions(a);
+  EXPECT_GT(resumed, learned + 50);
+  for (const sac::ReplayBuffer& r : task_buffers(a, *family))
+    EXPECT_EQ(r.size(), resumed) << r.path();
 }
 
 }  // namespace

@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
   t->add_option("--initial-random-steps", o.initial_random_steps,
                 "per-policy warm-up, with --random-steps -1 only: random transitions per policy "
                 "before it acts and trains (-1: the SAC config's)");
+  t->add_flag("--share-data", o.share_data,
+              "every transition also trains every other task-reward policy, relabelled with its "
+              "own reward (and its action through the tasks' boxes); off: each policy learns "
+              "only from its own phases, as in the paper");
   t->add_option("--initial-alpha", o.initial_alpha,
                 "initial SAC temperature of every policy (default: the SAC config's)");
   t->add_option("--alpha-lr", o.alpha_lr,

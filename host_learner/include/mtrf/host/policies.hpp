@@ -3,6 +3,7 @@
 // buffer in the run folder and, for novelty slots, the RND novelty model (rnd.hpp).
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "mtrf/host/rnd.hpp"
@@ -25,6 +26,16 @@ class Policies {
   // One predictor step of a novelty slot's RND on a minibatch of its replay buffer.
   void train_rnd(int slot);
 
+  // Stores one learnable transition (features f -> f_next, policy output a) of a phase of slot
+  // `acting`: in its own buffer with `reward`. With `share` (TrainOptions::share_data) also in
+  // every other slot that learns from a family task reward (not novelty), with that task's
+  // reward of `next_state` and the acting output re-expressed as its own
+  // (TaskFamily::relabel_action; a slot that cannot command what was done does not get it). The
+  // slots that stored it, whose learners now owe updates, are appended to `stored` in slot order.
+  void store(const TaskFamily& family, int acting, std::span<const float> f,
+             std::span<const float> a, double reward, const TaskState& next_state,
+             std::span<const float> f_next, bool share, std::vector<int>& stored);
+
   void save(const std::filesystem::path& checkpoint) const;
   void load(const std::filesystem::path& checkpoint);
 
@@ -35,6 +46,7 @@ class Policies {
   int rnd_batch_ = 256;
   sac::Rng rnd_rng_;
   sac::TransitionBatch rnd_batch_buffer_;
+  std::vector<float> relabelled_;  // store(): the acting output as another slot's
 };
 
 }  // namespace mtrf::host

@@ -121,6 +121,17 @@ class TaskFamily {
   virtual action_t action(int task, const observation_t& obs, std::span<const float> a,
                           int phase_step) const = 0;
 
+  // Data sharing (TrainOptions::share_data): the policy output of `to_task` that commands what
+  // `a` commanded as `from_task`'s output, into `out` (act_dim values each). False when `to_task`
+  // cannot command it: the transition is then not stored for `to_task`, whose critic would
+  // otherwise learn a consequence its own action does not have. The default maps each coordinate
+  // through the two boxes (scale_to_box and its inverse) and needs equal enable masks; a
+  // coordinate `to_task` holds constant (lo == hi) must have commanded that constant, one it
+  // scales must lie inside its box. Equal boxes give `a` back unchanged. A family whose action()
+  // depends on the task beyond its box and mask (a scripted arm) overrides it.
+  virtual bool relabel_action(int from_task, std::span<const float> a, int to_task,
+                              std::span<float> out) const;
+
  protected:
   TaskFamily(std::string name, TaskGraph graph) : name_(std::move(name)), graph_(std::move(graph)) {}
 

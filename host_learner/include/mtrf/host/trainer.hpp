@@ -7,7 +7,8 @@
 // training_stats_t, the schedule picks the next slot from the state reached), act with the
 // running slot's policy and send the action; then, while the robot executes it, run the
 // gradient updates the stored transition earned (pipelined: the action comes from the policy
-// as it was before those updates). No simulator reset is ever used.
+// as it was before those updates). No simulator reset is ever used. With share_data the
+// transition is stored for every task-reward slot (relabelled) and each of them trains.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -42,6 +43,13 @@ struct TrainOptions {
   // waits for them then).
   std::int64_t random_steps = 1000;
   std::int64_t initial_random_steps = -1;  // per policy, with random_steps -1; -1: the SAC config's
+  // Data sharing (beyond the paper; off: each policy learns only from its own phases, as in the
+  // paper). On: every stored transition also goes to every other policy that learns from a
+  // family task reward (not RND novelty), relabelled with that policy's own reward of the state
+  // reached and its action re-expressed through the tasks' boxes (TaskFamily::relabel_action:
+  // not shared where that task could not have commanded it); every policy that stored it
+  // trains its owed updates that step, so the ones not acting keep learning.
+  bool share_data = false;
   // The SAC config's initial temperature and the temperature's Adam learning rate, overridden
   // when >= 0 (and then validated: > 0); negative: the config's.
   double initial_alpha = -1;

@@ -238,4 +238,18 @@ action_t HandArmFamily::action(int task, const observation_t& obs, std::span<con
   return out;
 }
 
+bool HandArmFamily::relabel_action(int from_task, std::span<const float> a, int to_task,
+                                   std::span<float> out) const {
+  // A scripted arm moves by the phase's clock, not by the policy: only the same script (or none
+  // on both sides) commands the same arm for the same output.
+  const ArmScript& from = arm_script(from_task);
+  const ArmScript& to = arm_script(to_task);
+  if (from.active != to.active) return false;
+  if (from.active && (from.down_z_m != to.down_z_m || from.up_z_m != to.up_z_m ||
+                      from.down_fraction != to.down_fraction)) {
+    return false;
+  }
+  return TaskFamily::relabel_action(from_task, a, to_task, out);
+}
+
 }  // namespace mtrf::host

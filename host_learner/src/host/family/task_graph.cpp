@@ -1,5 +1,5 @@
 // TaskGraph (declared edges, their validation), TaskFamily's task-name helpers and the action
-// box map shared by every family (scale_to_box).
+// box map shared by every family (scale_to_box, relabel_action).
 #include <algorithm>
 #include <deque>
 
@@ -137,6 +137,33 @@ void scale_to_box(const ActionBox& box, std::span<const float> a, std::span<doub
                       std::to_string(u.size()));
   }
   for (std::size_t i = 0; i < a.size(); ++i) u[i] = scale_to_box(box.lo[i], box.hi[i], a[i]);
+}
+
+bool TaskFamily::relabel_action(int from_task, std::span<const float> a, int to_task,
+                                std::span<float> out) const {
+  const ActionBox& from = action_box(from_task);
+  const ActionBox& to = action_box(to_task);
+  if (a.size() != from.lo.size() || out.size() != to.lo.size() || a.size() != out.size()) {
+    throw FamilyError("family '" + name_ + "': relabel_action needs " +
+                      std::to_string(from.lo.size()) + " values, got " + std::to_string(a.size()) +
+                      " and room for " + std::to_string(out.size()));
+  }
+  if (from.enable_mask != to.enable_mask) return false;
+  // A command is a float policy output scaled in double: this much off a box edge is rounding.
+  constexpr double kTolerance = 1e-6;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (from.lo[i] == to.lo[i] && from.hi[i] == to.hi[i]) {
+      out[i] = a[i];
+      continue;
+    }
+    const double u = scale_to_box(from.lo[i], from.hi[i], a[i]);
+    if (u < to.lo[i] - kTolerance || u > to.hi[i] + kTolerance) return false;
+    const double width = to.hi[i] - to.lo[i];
+    // A coordinate `to` holds constant: every output commands it; 0 is the policy's centre.
+    const double v = width > 0 ? 2.0 * (u - to.lo[i]) / width - 1.0 : 0.0;
+    out[i] = static_cast<float>(std::clamp(v, -1.0, 1.0));
+  }
+  return true;
 }
 
 }  // namespace mtrf::host

@@ -26,6 +26,28 @@ void Policies::train_rnd(int slot) {
   r->update(rnd_batch_buffer_.next_obs);
 }
 
+void Policies::store(const TaskFamily& family, int acting, std::span<const float> f,
+                     std::span<const float> a, double reward, const TaskState& next_state,
+                     std::span<const float> f_next, bool share, std::vector<int>& stored) {
+  const PolicySlot& from = slots_[static_cast<std::size_t>(acting)];
+  relabelled_.resize(a.size());
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    const int slot = static_cast<int>(i);
+    const PolicySlot& to = slots_[i];
+    if (slot == acting) {
+      learner(slot).store(f, a, static_cast<float>(reward), f_next, false);
+    } else if (share && !to.novelty &&
+               family.relabel_action(from.action_task, a, to.action_task, relabelled_)) {
+      learner(slot).store(f, relabelled_,
+                          static_cast<float>(family.reward(to.reward_task, next_state)), f_next,
+                          false);
+    } else {
+      continue;
+    }
+    stored.push_back(slot);
+  }
+}
+
 void Policies::save(const std::filesystem::path& checkpoint) const {
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     learners_[i]->save((checkpoint / (slots_[i].name + ".agent")).string());

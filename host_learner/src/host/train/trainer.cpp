@@ -37,7 +37,7 @@ struct RobotRun {
   bool answered = false;  // r.a was sent in answer to r.obs
   TaskState state;
   std::vector<float> f, f_next, a, a_probe;
-  int owed_slot = -1;  // the slot whose stored transition's updates are still to run
+  std::vector<int> owed_slots;  // slots that stored the last transition: their updates are owed
 };
 
 // Where a step's wall time goes (summed between summaries): waiting for the robot's next
@@ -138,7 +138,8 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
     std::fprintf(stderr, "train: warm-up: each policy's first %lld transitions random",
                  static_cast<long long>(sac.initial_random_steps));
   }
-  std::fprintf(stderr, "; initial alpha %g, alpha lr %g\n", static_cast<double>(sac.initial_alpha),
+  std::fprintf(stderr, "; data sharing %s; initial alpha %g, alpha lr %g\n",
+               o_.share_data ? "on" : "off", static_cast<double>(sac.initial_alpha),
                static_cast<double>(sac.alpha_lr));
   metrics_ = std::make_unique<RunMetrics>(folder_.metrics_path().string(), names, o_.success_window,
                                           o_.steps, state_.env_steps);
@@ -387,8 +388,9 @@ void Trainer::step(RobotRun& r) {
   const double reward =
       rnd != nullptr ? rnd->novelty(r.f_next) : family_->reward(slot.reward_task, next_state);
   if (learnable(r.obs) && learnable(next)) {
-    policies_->learner(r.slot).store(r.f, r.a, static_cast<float>(reward), r.f_next, false);
-    r.owed_slot = r.slot;
+    r.owed_slots.clear();
+    policies_->store(*family_, r.slot, r.f, r.a, reward, next_state, r.f_next, o_.share_data,
+                     r.owed_slots);
     ++state_.learned_transitions;
   } else {
     ++state_.skipped_transitions;
@@ -432,12 +434,15 @@ void Trainer::act(RobotRun& r) {
   r.answered = true;
 }
 
-// The updates the last stored transition earned (SAC, and RND's predictor for a novelty slot).
+// The updates the last stored transition earned (SAC, and RND's predictor for a novelty slot),
+// slot by slot in slot order (a lockstep run stays deterministic for its seed). With data sharing
+// every slot that stored the transition trains, the acting one and those that are not.
 void Trainer::train_owed(RobotRun& r) {
-  if (r.owed_slot < 0) return;
-  times_.updates += policies_->learner(r.owed_slot).train();
-  if (policies_->rnd(r.owed_slot) != nullptr) policies_->train_rnd(r.owed_slot);
-  r.owed_slot = -1;
+  for (const int slot : r.owed_slots) {
+    times_.updates += policies_->learner(slot).train();
+    if (policies_->rnd(slot) != nullptr) policies_->train_rnd(slot);
+  }
+  r.owed_slots.clear();
 }
 
 // Leave No Trace's early abort: the forward policy stops when the reset policy no longer expects

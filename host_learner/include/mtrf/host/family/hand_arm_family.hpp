@@ -65,6 +65,9 @@ class HandArmFamily : public TaskFamily {
   // arm bit when the task's arm is scripted (the controller follows the scripted target).
   action_t action(int task, const observation_t& obs, std::span<const float> a,
                   int phase_step) const override;
+  // The box map of TaskFamily::relabel_action, between tasks with the same arm script (or none).
+  bool relabel_action(int from_task, std::span<const float> a, int to_task,
+                      std::span<float> out) const override;
 
   // The arena frame: world xy minus the arena centre, world z minus the table height.
   std::array<double, 3> to_arena(const double (&p_world)[3]) const;
