@@ -4,9 +4,11 @@
 // hand-made states, and the YAML's error reports.
 #include "mtrf/host/family/basketball_family.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -113,6 +115,65 @@ TEST_F(BasketballFamilyTest, DunkRewardsTheBallOverTheRim) {
   EXPECT_FALSE(family_->success(T::kDunk, off));
   // Dropped under the hoop: -2 * 0.425 - 1.
   EXPECT_NEAR(family_->reward(T::kDunk, at({0.125, 0.25, 0.045})), -1.85, 1e-9);
+}
+
+// The 23-joint robot at rest: hand joints at 0, the palm at (0.6, 0.1, 0.3) facing down.
+observation_t hand_arm_observation() {
+  observation_t obs{};
+  obs.n_joints = 23;
+  obs.q.assign(23, 0.0);
+  obs.qd.assign(23, 0.0);
+  obs.ee_pos[0] = 0.6;
+  obs.ee_pos[1] = 0.1;
+  obs.ee_pos[2] = 0.3;
+  const double s = std::sqrt(0.5);
+  obs.ee_quat[0] = s;
+  obs.ee_quat[2] = s;
+  obs.object_valid = true;
+  obs.object_quat[0] = 1;
+  return obs;
+}
+
+// lift's x, y box is [-0.1, 0.1] (released slow x, y): the policy's whole [-1, 1] spans it, so a
+// step of the output is a step of the command everywhere, and |a| <= 0.1 is not all it can use.
+TEST_F(BasketballFamilyTest, LiftsNarrowXyBoxIsScaledOntoThePolicysWholeRange) {
+  const observation_t obs = hand_arm_observation();
+  std::vector<float> a(22, 0.0F);
+  const double step_m = 0.01;  // action.max_ee_delta_m
+  for (float x : {-1.0F, -0.5F, 0.0F, 0.5F, 1.0F}) {
+    a[16] = x;
+    a[17] = -x;
+    const action_t r = family_->action(T::kLift, obs, a, 0);
+    EXPECT_NEAR(r.ee_pos_target[0], 0.6 + 0.1 * x * step_m, 1e-12) << x;
+    EXPECT_NEAR(r.ee_pos_target[1], 0.1 - 0.1 * x * step_m, 1e-12) << x;
+  }
+  // recenter's x box is [-1, 1]: the same output commands ten times the step.
+  a[16] = 0.5F;
+  EXPECT_NEAR(family_->action(T::kRecenter, obs, a, 0).ee_pos_target[0], 0.6 + 0.5 * step_m, 1e-12);
+}
+
+// Data sharing: lift's slow x, y is a command recenter can give (its box is wider); recenter's is
+// one lift can give only when it is inside lift's box and rotates about none of lift's held axes.
+TEST_F(BasketballFamilyTest, LiftAndRecenterOutputsAreRelabelledThroughTheirBoxes) {
+  std::vector<float> lift(22, 0.0F), out(22);
+  lift[16] = 1.0F;   // x: +0.1 of the step
+  lift[17] = -0.5F;  // y: -0.05
+  lift[21] = 0.7F;   // lift holds the z rotation at 0: any output commands 0
+  ASSERT_TRUE(family_->relabel_action(T::kLift, lift, T::kRecenter, out));
+  EXPECT_NEAR(out[16], 0.1F, 1e-6);
+  EXPECT_NEAR(out[17], -0.05F, 1e-6);
+  EXPECT_EQ(out[21], 0.0F);  // recenter's z rotation is free: the command 0 is its output 0
+  EXPECT_EQ(out[0], 0.0F);   // hand joints: the same box, the output unchanged
+
+  std::vector<float> recenter(22, 0.0F);
+  recenter[16] = 0.05F;
+  ASSERT_TRUE(family_->relabel_action(T::kRecenter, recenter, T::kLift, out));
+  EXPECT_NEAR(out[16], 0.5F, 1e-6);
+  recenter[16] = 0.5F;  // beyond lift's 0.1
+  EXPECT_FALSE(family_->relabel_action(T::kRecenter, recenter, T::kLift, out));
+  recenter[16] = 0.0F;
+  recenter[21] = 0.3F;  // a z rotation lift holds at 0
+  EXPECT_FALSE(family_->relabel_action(T::kRecenter, recenter, T::kLift, out));
 }
 
 TEST_F(BasketballFamilyTest, SelectionFollowsTheReleasedBasketGraph) {

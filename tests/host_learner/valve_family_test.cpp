@@ -253,10 +253,10 @@ TEST_F(ValveFamilyTest, FeaturesFollowTheDocumentedLayout) {
   EXPECT_THROW(family_->features(s, wrong), FamilyError);
 }
 
-TEST_F(ValveFamilyTest, ActionIsTheReleased22DMappingClippedToTheTaskBox) {
+TEST_F(ValveFamilyTest, ActionIsTheReleased22DMappingScaledOntoTheTaskBox) {
   const observation_t obs = hand_arm_observation();
   std::vector<float> a(22, 0.5F);
-  a[0] = 3.0F;  // clipped to 1
+  a[0] = 3.0F;  // saturates at 1, the top of recenter's [-1, 1]
   const action_t r = family_->action(task("recenter"), obs, a, 0);
   ASSERT_EQ(r.n_hand, 16);
   EXPECT_NEAR(r.hand_q_target[0], 0.0 + 0.1, 1e-12);
@@ -289,6 +289,23 @@ TEST_F(ValveFamilyTest, LiftScriptsTheArmDownThenUpWhileThePolicyMovesTheFingers
   EXPECT_NEAR(up.ee_pos_target[2], 0.31, 1e-12);                  // toward 0.35
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(up.ee_quat_target[i], obs.ee_quat[i], 1e-12);
   EXPECT_NEAR(up.hand_q_target[4], 0.04 + 0.1, 1e-12);
+}
+
+// Data sharing between valve tasks: lift's arm follows its script, not the policy, so nothing
+// it does is an output of another task (nor theirs of lift); flip_up holds the y, z rotation
+// that recenter moves, so recenter's output is flip_up's only with those at 0.
+TEST_F(ValveFamilyTest, RelabellingNeedsTheSameScriptAndACommandInsideTheOtherBox) {
+  std::vector<float> a(22, 0.2F), out(22);
+  EXPECT_FALSE(family_->relabel_action(task("lift"), a, task("recenter"), out));
+  EXPECT_FALSE(family_->relabel_action(task("recenter"), a, task("lift"), out));
+  EXPECT_FALSE(family_->relabel_action(task("recenter"), a, task("flip_up"), out));
+  ASSERT_TRUE(family_->relabel_action(task("flip_up"), a, task("recenter"), out));
+  EXPECT_EQ(out[19], 0.2F);  // x rotation: the same box
+  EXPECT_EQ(out[20], 0.0F);  // flip_up commanded 0 about y whatever its output
+  a[20] = 0.0F;
+  a[21] = 0.0F;
+  ASSERT_TRUE(family_->relabel_action(task("recenter"), a, task("flip_up"), out));
+  EXPECT_EQ(out, a);
 }
 
 TEST(HandArmGroups, MatchTheRobotDescription) {

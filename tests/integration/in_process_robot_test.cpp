@@ -10,9 +10,13 @@
 // - while it trains, its STATE, CTRL_STATUS, OBS and TRAINING reach a listener on the UDP
 //   multicast group (what lcm-spy and lcm-log see), and none of its ACTION, COMMAND or
 //   SIM_COMMAND do;
-// - with --random-steps, a policy trains from its first batch instead of waiting for a warm-up
-//   of its own.
+// - by default (the run-level warm-up) a policy trains from its first batch instead of waiting
+//   for a warm-up of its own (--random-steps -1);
+// - with --share-data every task's policy stores every learnable transition (the same
+//   observations, its own rewards) and trains on it every step, deterministically for a seed,
+//   and a resumed run keeps each buffer at one transition per learned step.
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -30,8 +34,11 @@
 #include "host_fixture.hpp"
 #include "mtrf/host/in_process_robots.hpp"
 #include "mtrf/host/robot_env.hpp"
+#include "mtrf/host/run_folder.hpp"
+#include "mtrf/host/task_family.hpp"
 #include "mtrf/msg/messages.hpp"
 #include "mtrf/robot_description/loader.hpp"
+#include "mtrf/sac/replay_buffer.hpp"
 #include "process.hpp"
 #include "run_dir.hpp"
 
@@ -160,7 +167,8 @@ std::string file_bytes(const fs::path& p) {
 }
 
 int train_in_process(const fs::path& run, const std::string& log_name,
-                     std::vector<std::string> random = {"--initial-random-steps", "50"}) {
+                     std::vector<std::string> extra = {"--random-steps", "50"},
+                     const std::string& steps = "300") {
   std::vector<std::string> argv = {MTRF_HOST_LEARNER,
                                    "train",
                                    "--family",
@@ -170,7 +178,7 @@ int train_in_process(const fs::path& run, const std::string& log_name,
                                    "--run-dir",
                                    run.string(),
                                    "--steps",
-                                   "300",
+                                   steps,
                                    "--seed",
                                    "5",
                                    "--checkpoint-every",
@@ -184,7 +192,7 @@ int train_in_process(const fs::path& run, const std::string& log_name,
                                    "in-process",
                                    "--sac-config",
                                    kRoot + "/tests/integration/fixtures/small_sac.yaml"};
-  argv.insert(argv.end(), random.begin(), random.end());
+  argv.insert(argv.end(), extra.begin(), extra.end());
   testing::Process host(argv, testing::log_path(log_name));
   const int rc = host.wait_exit(180s);
   if (rc != 0) ADD_FAILURE() << host.log();
@@ -248,23 +256,92 @@ std::vector<double> updates_per_step(const fs::path& run) {
   return out;
 }
 
-// --random-steps 50: the run's first 50 steps are random, then the policy acts from its network
-// and trains from its first batch (32 transitions here), although each policy's own warm-up
-// (--initial-random-steps 1000) would hold it back for the whole 300-step run.
-TEST(InProcessRobot, RunLevelRandomStepsLetAPolicyTrainFromItsFirstBatch) {
+// By default the run's first 1000 steps are random (the whole 300-step run here), and no policy
+// waits for a warm-up of its own: each trains from its first batch (32 transitions here). With
+// the per-policy warm-up (--random-steps -1 --initial-random-steps 1000) it would wait the whole
+// run.
+TEST(InProcessRobot, RunLevelWarmUpByDefaultLetsAPolicyTrainFromItsFirstBatch) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
   const fs::path own = testing::fresh_run_dir("inproc_own"),
                  run = testing::fresh_run_dir("inproc_run");
-  ASSERT_EQ(train_in_process(own, "inproc_own", {"--initial-random-steps", "1000"}), 0);
-  ASSERT_EQ(train_in_process(run, "inproc_run",
-                             {"--initial-random-steps", "1000", "--random-steps", "50"}),
+  ASSERT_EQ(train_in_process(own, "inproc_own",
+                             {"--random-steps", "-1", "--initial-random-steps", "1000"}),
             0);
+  ASSERT_EQ(train_in_process(run, "inproc_run", {}), 0);
   const std::vector<double> waited = updates_per_step(own), trained = updates_per_step(run);
   ASSERT_EQ(waited.size(), 3U);
   ASSERT_EQ(trained.size(), 3U);
   for (double u : waited) EXPECT_EQ(u, 0.0) << "a policy trained inside its own warm-up";
   // From the 32nd transition of a task's pool on, each of its steps earns an update.
   for (double u : trained) EXPECT_GT(u, 0.5) << "the policy did not train from its first batch";
+}
+
+// Every task's replay buffer of a pincer run (the run's default capacity).
+std::vector<sac::ReplayBuffer> task_buffers(const fs::path& run, const host::TaskFamily& f) {
+  std::vector<sac::ReplayBuffer> out;
+  for (int t = 0; t < f.num_tasks(); ++t) {
+    out.push_back(sac::ReplayBuffer::open_file((run / (f.task_name(t) + ".replay")).string(),
+                                               f.obs_dim(), f.act_dim(), 200'000));
+  }
+  return out;
+}
+
+std::int64_t learned_transitions(const fs::path& run) {
+  return host::RunFolder::load_state(*host::RunFolder(run).latest_checkpoint()).learned_transitions;
+}
+
+// --share-data on the pincer (its tasks share one action box, so every transition is every
+// task's): every task's buffer holds every learned transition, the same observations in the same
+// order, each with its own task's reward; every policy trains every step (about one update per
+// task and step once the pools hold a batch); two runs of a seed store and learn the same; a
+// resumed run goes on with one transition per learned step in each buffer.
+TEST(InProcessRobot, SharedDataTrainsEveryTaskPolicyOnEveryTransition) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+  const auto family = host::make_family("pincer_arm", kRoot + "/host_learner/config/families");
+  const fs::path a = testing::fresh_run_dir("inproc_share_a"),
+                 b = testing::fresh_run_dir("inproc_share_b");
+  const std::vector<std::string> share = {"--random-steps", "50", "--share-data"};
+  ASSERT_EQ(train_in_process(a, "inproc_share_a", share, "200"), 0);
+  ASSERT_EQ(train_in_process(b, "inproc_share_b", share, "200"), 0);
+
+  const fs::path checkpoint_a = *host::RunFolder(a).latest_checkpoint(),
+                 checkpoint_b = *host::RunFolder(b).latest_checkpoint();
+  for (int t = 0; t < family->num_tasks(); ++t) {
+    const std::string replay = family->task_name(t) + ".replay";
+    EXPECT_TRUE(file_bytes(a / replay) == file_bytes(b / replay)) << replay << " differs";
+    const std::string agent = family->task_name(t) + ".agent";
+    EXPECT_TRUE(file_bytes(checkpoint_a / agent) == file_bytes(checkpoint_b / agent))
+        << agent << " differs";
+  }
+  const std::int64_t learned = learned_transitions(a);
+  EXPECT_GT(learned, 150);
+  {
+    const std::vector<sac::ReplayBuffer> buffers = task_buffers(a, *family);
+    bool relabelled = false;
+    for (const sac::ReplayBuffer& r : buffers) ASSERT_EQ(r.size(), learned) << r.path();
+    for (std::int64_t i = 0; i < learned; ++i) {
+      const sac::TransitionView first = buffers[0].at(i);
+      for (std::size_t t = 1; t < buffers.size(); ++t) {
+        const sac::TransitionView other = buffers[t].at(i);
+        ASSERT_TRUE(
+            std::equal(first.obs.begin(), first.obs.end(), other.obs.begin()) &&
+            std::equal(first.next_obs.begin(), first.next_obs.end(), other.next_obs.begin()) &&
+            std::equal(first.action.begin(), first.action.end(), other.action.begin()))
+            << "transition " << i << " of task " << t;
+        relabelled = relabelled || other.reward != first.reward;
+      }
+    }
+    EXPECT_TRUE(relabelled) << "every task stored the same rewards";
+  }
+  const std::vector<double> updates = updates_per_step(a);
+  ASSERT_EQ(updates.size(), 2U);
+  EXPECT_GT(updates.back(), family->num_tasks() - 0.5) << "not every policy trained every step";
+
+  ASSERT_EQ(train_in_process(a, "inproc_share_resumed", share, "300"), 0);
+  const std::int64_t resumed = learned_transitions(a);
+  EXPECT_GT(resumed, learned + 50);
+  for (const sac::ReplayBuffer& r : task_buffers(a, *family))
+    EXPECT_EQ(r.size(), resumed) << r.path();
 }
 
 }  // namespace

@@ -263,11 +263,7 @@ class PincerArmFamily final : public TaskFamily {
       throw FamilyError("family 'pincer_arm': action needs 4 values, got " + std::to_string(a.size()));
     }
     double u[kActDim];
-    for (int i = 0; i < kActDim; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const double v = std::isfinite(a[k]) ? static_cast<double>(a[k]) : 0.0;
-      u[i] = std::clamp(v, box.lo[k], box.hi[k]);
-    }
+    scale_to_box(box, a, u);
     const bool arm = (box.enable_mask & (1 << kArmBit)) != 0;
     const bool pincer = (box.enable_mask & (1 << kPincerBit)) != 0;
     action_t out{};

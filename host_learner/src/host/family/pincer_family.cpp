@@ -236,11 +236,7 @@ class PincerFamily final : public TaskFamily {
       throw FamilyError("family 'pincer': action needs 3 values, got " + std::to_string(a.size()));
     }
     double u[kActDim];
-    for (int i = 0; i < kActDim; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const double v = std::isfinite(a[k]) ? std::clamp(static_cast<double>(a[k]), -1.0, 1.0) : 0.0;
-      u[i] = box.lo[k] + 0.5 * (v + 1.0) * (box.hi[k] - box.lo[k]);  // scaled onto the box
-    }
+    scale_to_box(box, a, u);
     const bool gantry = (box.enable_mask & (1 << kGantryBit)) != 0;
     const bool jaws = (box.enable_mask & (1 << kJawsBit)) != 0;
     action_t out{};

@@ -37,7 +37,7 @@ struct RobotRun {
   bool answered = false;  // r.a was sent in answer to r.obs
   TaskState state;
   std::vector<float> f, f_next, a, a_probe;
-  int owed_slot = -1;  // the slot whose stored transition's updates are still to run
+  std::vector<int> owed_slots;  // slots that stored the last transition: their updates are owed
 };
 
 // Where a step's wall time goes (summed between summaries): waiting for the robot's next
@@ -122,6 +122,8 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
   if (o_.initial_random_steps >= 0) sac.initial_random_steps = o_.initial_random_steps;
   if (o_.random_steps >= 0) sac.initial_random_steps = 0;
   if (o_.replay_capacity > 0) sac.replay_capacity = o_.replay_capacity;
+  if (o_.initial_alpha >= 0) sac.initial_alpha = static_cast<float>(o_.initial_alpha);
+  if (o_.alpha_lr >= 0) sac.alpha_lr = static_cast<float>(o_.alpha_lr);
   policies_ = std::make_unique<Policies>(*schedule_, folder_, sac, RndConfig{});
   if (auto latest = folder_.latest_checkpoint()) {
     policies_->load(*latest);
@@ -129,6 +131,16 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
     std::fprintf(stderr, "train: resumed from %s at step %lld\n", latest->c_str(),
                  static_cast<long long>(state_.env_steps));
   }
+  if (o_.random_steps >= 0) {
+    std::fprintf(stderr, "train: warm-up: the run's first %lld steps random, none per policy",
+                 static_cast<long long>(o_.random_steps));
+  } else {
+    std::fprintf(stderr, "train: warm-up: each policy's first %lld transitions random",
+                 static_cast<long long>(sac.initial_random_steps));
+  }
+  std::fprintf(stderr, "; data sharing %s; initial alpha %g, alpha lr %g\n",
+               o_.share_data ? "on" : "off", static_cast<double>(sac.initial_alpha),
+               static_cast<double>(sac.alpha_lr));
   metrics_ = std::make_unique<RunMetrics>(folder_.metrics_path().string(), names, o_.success_window,
                                           o_.steps, state_.env_steps);
   stats_ = msg::make_training_stats(names);
@@ -385,8 +397,9 @@ void Trainer::step(RobotRun& r) {
   const double reward =
       rnd != nullptr ? rnd->novelty(r.f_next) : family_->reward(slot.reward_task, next_state);
   if (learnable(r.obs) && learnable(next)) {
-    policies_->learner(r.slot).store(r.f, r.a, static_cast<float>(reward), r.f_next, false);
-    r.owed_slot = r.slot;
+    r.owed_slots.clear();
+    policies_->store(*family_, r.slot, r.f, r.a, reward, next_state, r.f_next, o_.share_data,
+                     r.owed_slots);
     ++state_.learned_transitions;
   } else {
     ++state_.skipped_transitions;
@@ -430,12 +443,15 @@ void Trainer::act(RobotRun& r) {
   r.answered = true;
 }
 
-// The updates the last stored transition earned (SAC, and RND's predictor for a novelty slot).
+// The updates the last stored transition earned (SAC, and RND's predictor for a novelty slot),
+// slot by slot in slot order (a lockstep run stays deterministic for its seed). With data sharing
+// every slot that stored the transition trains, the acting one and those that are not.
 void Trainer::train_owed(RobotRun& r) {
-  if (r.owed_slot < 0) return;
-  times_.updates += policies_->learner(r.owed_slot).train();
-  if (policies_->rnd(r.owed_slot) != nullptr) policies_->train_rnd(r.owed_slot);
-  r.owed_slot = -1;
+  for (const int slot : r.owed_slots) {
+    times_.updates += policies_->learner(slot).train();
+    if (policies_->rnd(slot) != nullptr) policies_->train_rnd(slot);
+  }
+  r.owed_slots.clear();
 }
 
 // Leave No Trace's early abort: the forward policy stops when the reset policy no longer expects
@@ -444,6 +460,8 @@ bool Trainer::should_abort(RobotRun& r) {
   const int reset = schedule_->reset_slot();
   if (reset < 0 || r.slot != schedule_->forward_slot() || !std::isfinite(o_.abort_q)) return false;
   sac::SacLearner& rl = policies_->learner(reset);
+  // An untrained critic says nothing about recovery: no abort before it has learned.
+  if (state_.env_steps < o_.random_steps || rl.agent().updates() == 0) return false;
   if (rl.env_steps() < rl.agent().config().initial_random_steps) return false;
   rl.act_deterministic(r.f, r.a_probe);
   return rl.q_value(r.f, r.a_probe) < o_.abort_q;
@@ -515,8 +533,16 @@ void Trainer::summarise() {
   if (state_.env_steps == last_summary_step_) return;
   last_summary_step_ = state_.env_steps;
   std::vector<std::int64_t> sizes;
-  for (int s = 0; s < policies_->size(); ++s)
+  std::vector<double> alphas;
+  std::string alpha_text;
+  for (int s = 0; s < policies_->size(); ++s) {
     sizes.push_back(policies_->learner(s).replay().size());
+    alphas.push_back(policies_->learner(s).agent().alpha());
+    char one[96];
+    std::snprintf(one, sizeof one, " %s %.3g",
+                  schedule_->slots()[static_cast<std::size_t>(s)].name.c_str(), alphas.back());
+    alpha_text += one;
+  }
   StepTimeSplit split;
   if (times_.steps > 0) {
     const double per_step_ms = 1000.0 / static_cast<double>(times_.steps);
@@ -530,12 +556,12 @@ void Trainer::summarise() {
     split.checkpoint_ms = 1000.0 * times_.checkpoint_s / static_cast<double>(times_.checkpoints);
   split.eval_s = times_.eval_s;
   times_ = StepTimes{};
-  metrics_->summary(state_, sizes, link_counts(), resumes(), split);
+  metrics_->summary(state_, sizes, link_counts(), resumes(), split, alphas);
   std::fprintf(stderr,
-               "train: step %lld: per step %.2f ms waiting for the robot, %.2f ms updating, "
-               "%.2f ms the rest\n",
+               "train: step %lld: per step %.2f ms waiting for the robot, %.2f ms updating "
+               "(%.2f updates), %.2f ms the rest; alpha%s\n",
                static_cast<long long>(state_.env_steps), split.robot_ms, split.update_ms,
-               split.other_ms);
+               split.updates_per_step, split.other_ms, alpha_text.c_str());
 }
 
 LinkCounts Trainer::link_counts() const {

@@ -23,7 +23,7 @@
 // in the pincer's frame (ahead along its axis, to its left): block centre minus grasp point (2),
 // sin/cos of the block's yaw minus the pincer's (2), handle minus hand (2), the closed drawer's
 // interior centre minus the block (2). Lengths are scaled by observation.offset_scale_per_m.
-// Action (kActDim = 4, each in [-1, 1], clipped to the task's box): pincer opening (absolute,
+// Action (kActDim = 4, each in [-1, 1], scaled onto the task's box): pincer opening (absolute,
 // -1 closed .. action.open_from_action open, open above it, at most action.max_opening_step_rad
 // from the measured opening), then a step of shoulder, elbow and wrist of at most
 // action.max_joint_step_rad each from the measured angles. Every joint is commanded directly

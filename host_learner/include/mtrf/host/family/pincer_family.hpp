@@ -14,7 +14,8 @@
 // State (TaskState, arena frame): obj_pos_m = the puck's centre, hand_pos_m = the grasp point
 // (pincer_site, between the fingers), hand_q_rad = {the jaws' opening}, drawer_open_m = how far
 // the drawer has slid out of its closed place (-y), joint_qd_rad_s = the three motors' velocities,
-// prev_action = the policy's previous action.
+// prev_action = the policy's previous action (the tasks share one box, so it is the same command
+// whichever task's policy gave it, and a transition shared with another task stays consistent).
 // Observation features (kObsDim = 18): the grasp point (2), puck minus grasp point (2), handle
 // minus grasp point (2), the closed drawer's interior centre minus the puck (2), the puck (2), the
 // drawer's opening, the jaws' opening, the carriages' velocities (2) and the jaws' velocity, the
