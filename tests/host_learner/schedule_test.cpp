@@ -74,6 +74,19 @@ TEST(Schedule, SacRunsTheForwardTaskOnly) {
   EXPECT_EQ(s.next(0, TaskState{}), 0);
 }
 
+// The sac baseline can train another single task (host_learner train --method sac --task b);
+// no other method takes one.
+TEST(Schedule, SacTrainsTheTaskItIsGivenAndOtherMethodsRefuseOne) {
+  CycleFamily f;
+  Schedule s(Method::Sac, f, 1);
+  ASSERT_EQ(s.slots().size(), 1U);
+  EXPECT_EQ(s.slots()[0].name, "b");
+  EXPECT_EQ(s.slots()[0].reward_task, 1);
+  EXPECT_EQ(s.slots()[0].action_task, 1);
+  EXPECT_EQ(s.next(0, TaskState{}), 0);
+  EXPECT_THROW(Schedule(Method::Mtrf, f, 1), FamilyError);
+}
+
 TEST(Schedule, ResetControllerAlternatesForwardAndAResetRewardedByThePredecessorTask) {
   CycleFamily f;
   Schedule s(Method::ResetController, f);

@@ -91,6 +91,12 @@ int main(int argc, char** argv) {
   t->add_option("--initial-random-steps", o.initial_random_steps,
                 "per-policy warm-up, with --random-steps -1 only: random transitions per policy "
                 "before it acts and trains (-1: the SAC config's)");
+  t->add_option("--task", o.task,
+                "--method sac only: the one task trained (default the family's forward task)");
+  t->add_option("--reset-from-archive", o.reset_archive,
+                "an experiment with resets, not reset-free: every phase starts from a start state "
+                "of its task drawn from this state archive (a run's archive/ folder), restored in "
+                "the simulator and counted in resets_used");
   t->add_flag("--share-data", o.share_data,
               "every transition also trains every other task-reward policy, relabelled with its "
               "own reward (and its action through the tasks' boxes); off: each policy learns "

@@ -36,7 +36,9 @@ struct PolicySlot {
 
 class Schedule {
  public:
-  Schedule(Method method, const TaskFamily& family);
+  // `sac_task` (>= 0, Method::Sac only): the one task the baseline trains instead of the
+  // family's forward task.
+  Schedule(Method method, const TaskFamily& family, int sac_task = -1);
 
   Method method() const { return method_; }
   const std::vector<PolicySlot>& slots() const { return slots_; }

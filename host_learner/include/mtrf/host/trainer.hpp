@@ -23,6 +23,7 @@ namespace mtrf::host {
 struct TrainOptions {
   std::string family = "pincer";
   std::string method = "mtrf";
+  std::string task;  // --method sac: the task it trains ("": the family's forward task)
   std::string run_dir;
   std::string config_dir;  // family YAML folder
   std::string source_dir;  // resolves the family's robot_file
@@ -50,6 +51,10 @@ struct TrainOptions {
   // not shared where that task could not have commanded it); every policy that stored it
   // trains its owed updates that step, so the ones not acting keep learning.
   bool share_data = false;
+  // An experiment with resets, not reset-free training: every phase starts from a start state of
+  // its task drawn uniformly from the state archive in this folder (a run's `archive/`), put in
+  // place through evaluation's restore path (sim only) and counted in resets_used. "": none.
+  std::string reset_archive;
   // The SAC config's initial temperature and the temperature's Adam learning rate, overridden
   // when >= 0 (and then validated: > 0); negative: the config's.
   double initial_alpha = -1;

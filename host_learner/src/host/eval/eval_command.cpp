@@ -23,19 +23,23 @@ int evaluate_run(const EvalCommandOptions& o) {
     throw std::runtime_error(config_path.string() + " not found: not a training run folder");
   YAML::Node config;
   std::string family_name, method;
-  std::vector<std::string> robots;
+  std::vector<std::string> robots, slots;
   try {
     config = YAML::LoadFile(config_path.string());
     family_name = config["family"].as<std::string>();
     method = config["method"].as<std::string>();
     robots = config["robots"].as<std::vector<std::string>>();
+    slots = config["slots"].as<std::vector<std::string>>();
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(config_path.string() + ": " + e.what());
   }
   const std::unique_ptr<TaskFamily> family = make_family(family_name, o.config_dir);
   const robot::Description robot =
       robot::load_description((fs::path(o.source_dir) / family->robot_file()).string());
-  const Schedule schedule(parse_method(method), *family);
+  // A sac run of a task other than the forward one (train --task) names it as its one slot.
+  const Method m = parse_method(method);
+  const int sac_task = m == Method::Sac && !slots.empty() ? family->task_index(slots.front()) : -1;
+  const Schedule schedule(m, *family, sac_task);
 
   const RunFolder folder(run);
   const auto latest = folder.latest_checkpoint();

@@ -41,14 +41,22 @@ const char* to_string(Method m) {
   return "unknown";
 }
 
-Schedule::Schedule(Method method, const TaskFamily& family) : method_(method), family_(&family) {
+Schedule::Schedule(Method method, const TaskFamily& family, int sac_task)
+    : method_(method), family_(&family) {
+  if (sac_task >= 0 && method != Method::Sac)
+    throw FamilyError(std::string("a task of its own is for the sac method only, not ") +
+                      to_string(method));
   const int fwd = family.forward_task();
   switch (method) {
     case Method::Mtrf:
       for (int t = 0; t < family.num_tasks(); ++t)
         slots_.push_back({family.task_name(t), t, t, family.is_perturbation(t)});
       break;
-    case Method::Sac: slots_.push_back({family.task_name(fwd), fwd, fwd, false}); break;
+    case Method::Sac: {
+      const int t = sac_task >= 0 ? sac_task : fwd;
+      slots_.push_back({family.task_name(t), t, t, false});
+      break;
+    }
     case Method::ResetController: {
       const int pre = predecessor_of(family, fwd);
       slots_.push_back({family.task_name(fwd), fwd, fwd, false});

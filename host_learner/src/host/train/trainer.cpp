@@ -12,6 +12,7 @@
 #include "mtrf/host/run_folder.hpp"
 #include "mtrf/host/run_metrics.hpp"
 #include "mtrf/host/schedule.hpp"
+#include "mtrf/host/sim_restore.hpp"
 #include "mtrf/host/state_archive.hpp"
 #include "mtrf/host/task_family.hpp"
 #include "mtrf/msg/channels.hpp"
@@ -68,6 +69,7 @@ class Trainer {
   void act(RobotRun& r);
   void train_owed(RobotRun& r);
   void end_phase(RobotRun& r, bool aborted);
+  void reset_to_archived_start(RobotRun& r);
   bool should_abort(RobotRun& r);
   void begin_session(RobotRun& r);
   void reconnect(RobotRun& r, const RobotError& why);
@@ -91,6 +93,7 @@ class Trainer {
   std::unique_ptr<RunMetrics> metrics_;
   std::unique_ptr<StateArchive> archive_;        // evaluation's start states (state_archive.hpp)
   std::unique_ptr<PeriodicEval> periodic_eval_;  // --eval-every (evaluator.hpp)
+  std::vector<std::vector<ArchivedState>> reset_starts_;  // per slot, --reset-from-archive
   std::vector<RobotRun> robots_;
   training_stats_t stats_;
   std::int64_t last_summary_step_ = -1;
@@ -106,7 +109,8 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
   family_ = make_family(o_.family, o_.config_dir);
   robot_ = robot::load_description((fs::path(o_.source_dir) / family_->robot_file()).string());
   layout_ = robot::to_message_layout(robot_);
-  schedule_ = std::make_unique<Schedule>(parse_method(o_.method), *family_);
+  schedule_ = std::make_unique<Schedule>(parse_method(o_.method), *family_,
+                                         o_.task.empty() ? -1 : family_->task_index(o_.task));
   if (o_.robots.empty()) o_.robots = {robot_.id};
 
   std::vector<std::string> names;
@@ -145,6 +149,15 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
                                           o_.steps, state_.env_steps);
   stats_ = msg::make_training_stats(names);
   archive_ = std::make_unique<StateArchive>(folder_.dir() / "archive");
+  if (!o_.reset_archive.empty()) {
+    const StateArchive starts(o_.reset_archive);
+    for (const std::string& name : names) {
+      reset_starts_.push_back(starts.load(name));
+      if (reset_starts_.back().empty())
+        throw std::runtime_error("--reset-from-archive " + o_.reset_archive + ": no start state of '" +
+                                 name + "' (" + starts.path(name).string() + ")");
+    }
+  }
   if (o_.eval_every > 0) {
     periodic_eval_ = std::make_unique<PeriodicEval>(
         *family_, *schedule_, *policies_, robot_.rates.task_phase_steps, folder_.dir(),
@@ -498,6 +511,7 @@ void Trainer::end_phase(RobotRun& r, bool aborted) {
   state_.robot_slot[r.id] = schedule_->slots()[static_cast<std::size_t>(r.slot)].name;
   r.phase_step = 0;
   r.phase_return = 0;
+  if (!reset_starts_.empty()) reset_to_archived_start(r);
   // The state the new slot starts from, reached by the task that led into it (sim only).
   if (const auto& s = r.env->sim_state())
     archive_->append(state_.robot_slot[r.id], state_.env_steps, *s);
@@ -508,6 +522,26 @@ void Trainer::end_phase(RobotRun& r, bool aborted) {
     family_->features(r.state, r.f);
     phase_start_ = std::chrono::steady_clock::now();
   }
+}
+
+// --reset-from-archive: the new phase starts from one of its slot's archived start states, drawn
+// uniformly from a stream that depends only on the seed and the phase (a resumed run draws what
+// an uninterrupted one would), restored under the running controller (sim_restore.hpp) in a new
+// session. A reset: counted in resets_used.
+void Trainer::reset_to_archived_start(RobotRun& r) {
+  const auto& starts = reset_starts_[static_cast<std::size_t>(r.slot)];
+  sac::Rng rng(o_.seed * 0xD1B5'4A32'D192'ED03ULL + static_cast<std::uint64_t>(state_.phases));
+  const auto pick = std::min(starts.size() - 1, static_cast<std::size_t>(rng.uniform(0.0f, 1.0f) *
+                                                                         static_cast<float>(starts.size())));
+  const std::int64_t session =
+      std::max({msg::utime_now() / 1'000'000, last_session_ + 1, r.env->session_id() + 1});
+  last_session_ = session;
+  SimRestore restore(*r.env);
+  r.obs = restore.restore_and_start(starts[pick].state, session);
+  r.answered = false;
+  r.state = family_->state(r.obs, r.env->bodies());
+  family_->features(r.state, r.f);
+  ++state_.resets_used;
 }
 
 void Trainer::publish_stats(const RobotRun& r, double steps_per_s) {
