@@ -112,7 +112,10 @@ joints:
       torque_rate_Nm_s: 50.0
       temperature_max_C: 70.0
     gains:
-      # Near critical damping on the jaws' 0.00065 kg m^2; closed on the puck (0.4 rad) with
-      # the target at the soft minimum the motor squeezes with 1 N m: 10 N per finger.
+      # A little over critical damping on the jaws' 0.00065 kg m^2 (zeta 1.1): the jaws freed
+      # from an object they squeeze, with their target the family's largest step (0.3 rad)
+      # away, peak near 7 rad/s, inside velocity_limit's 1.5 x 6 rad/s. At kd 0.08 with 0.4 rad
+      # steps they reached 9 rad/s: a velocity_limit FAULT in training. Squeezing the puck
+      # with the target 0.3 rad closed: 0.9 N m, 9 N per finger.
       kp_Nm_per_rad: 3.0
-      kd_Nm_s_per_rad: 0.08
+      kd_Nm_s_per_rad: 0.1

@@ -5,8 +5,8 @@
 # order (shoulder, elbow, wrist, opening; n_hand = 4), and the controller runs no IK. The pincer
 # family's arm action is a step of each arm joint (host_learner/config/families/pincer_arm.yaml):
 # with the arm kind arm and a site step at a held yaw, the IK drove joints onto their stops
-# and locked them there, and runs spent tens of thousands of steps in such poses (docs/training.md
-# "Pincer", sixth round). The opening stays the last joint, in its own action group.
+# and locked them there, and runs spent tens of thousands of steps in such poses (docs/experiments/README.md
+# "The arm pincer's tuning rounds", sixth round). The opening stays the last joint, in its own action group.
 # Schema: docs/robot_description.md. Ranges, limits and gains are plausible choices for a
 # tabletop planar robot with small servos (the paper gives none). The acceleration and jerk limits
 # are high enough for a policy step's 1 cm site move to happen mostly within its 100 ms (a
@@ -69,7 +69,7 @@ joints:
       # stop with the block just beyond it, a full turn back the other way (150+ policy steps
       # at the shoulder's step); at +-2.6 and +-3.2 rad, the first rounds, blocks at the back of
       # the arena were reachable only with every joint on a stop or the long way round
-      # (docs/training.md "Pincer").
+      # (docs/experiments/README.md "The arm pincer's tuning rounds").
       position_min_rad: -12.4
       position_max_rad: 12.4
       soft_margin_rad: 0.05
@@ -92,7 +92,7 @@ joints:
       # Bends both ways (soft range +-2.85 rad). With the arm moved by IK it bent one way only
       # (0.2..2.5: one IK branch, and never the straight-arm singularity, where site deltas
       # moved nothing); with joint steps neither matters, and a block by the base collar is
-      # graspable from both sides instead of one (docs/training.md "Pincer", sixth round).
+      # graspable from both sides instead of one (docs/experiments/README.md "The arm pincer's tuning rounds", sixth round).
       # Folded to 2.8 rad (the family's action range) the wrist comes within 0.063 m of the
       # shoulder, so the pincer can point straight out at a block against the collar (0.18 m
       # out); at +-2.5 it could not (the wrist >= 0.093 m out), and runs left such blocks

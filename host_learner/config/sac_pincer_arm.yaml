@@ -1,6 +1,6 @@
 # SAC for the pincer family (host_learner/config/families/pincer_arm.yaml): the released MTRF values
 # (sac_released.yaml) except where a 100-step phase of a 4-D planar task wants otherwise.
-# Tried in 20k-step runs B and D (docs/training.md "Pincer"): neither these nor the released
+# Tried in 20k-step runs B and D (docs/experiments/README.md "The arm pincer's tuning rounds"): neither these nor the released
 # values (A, C) got a grasp to hold at a phase's end yet; kept as the starting point for tuning.
 preset: released_mtrf
 hidden: [256, 256]

@@ -19,7 +19,7 @@
        block and pulls the knob, and the block moves the drawer's frame. With the fence solid
        for the pincer too, reset-free runs lost thousands of steps with a finger pressed on a
        wall, a corner cut or the drawer's outside, every action moving nothing
-       (docs/training.md "Pincer", seventh round).
+       (docs/experiments/README.md "The arm pincer's tuning rounds", seventh round).
   The drawer never touches its rails or the table (the slide joint carries it).
 -->
 <mujoco model="pincer_drawer">
@@ -54,7 +54,7 @@
          place a block can rest is within the pincer's grasping reach (site 0.405 m from the
          base, the grasp point 0.015 m beyond it). The arena was the full square |x|, |y| < 0.45:
          its corners lay 0.64 m out and its side walls 0.45 m, and in reset-free training random
-         pushes left the block there for good (MTRF run, docs/training.md "Pincer"). Now the
+         pushes left the block there for good (MTRF run, docs/experiments/README.md "The arm pincer's tuning rounds"). Now the
          side and back walls' inner faces are at 0.38 m and the corner cuts 0.35 m from the
          base (0.38 m at the front right, outside the drawer; 0.40 m at the front left), so a block against any wall has
          its centre <= 0.38 m out (0.40 m at the front-left cut, which must clear the pincer's home
@@ -71,7 +71,7 @@
          base stops with its centre >= 0.18 m out. At 0.12 m (the block >= 0.14 m out) the
          pincer reached a block there only with the elbow nearly folded and the pincer turned
          across, and reset-free runs left it there for good (J3, K1, L1, O3, U1:
-         docs/training.md "Pincer"). A larger collar would close the block's way round the
+         docs/experiments/README.md "The arm pincer's tuning rounds"). A larger collar would close the block's way round the
          front end of the drawer's left wall (0.23 m from the base) into its mouth. -->
     <geom class="pd_fence" name="base_collar" type="cylinder" pos="0 0 0.02" size="0.16 0.02"/>
     <!-- Corner cuts: inner face at distance d from the base along the diagonal (d + 0.01 to the

@@ -178,7 +178,7 @@ TEST_F(PincerFamilyTest, StateReadsTheGraspPointTheOpeningAndTheDrawer) {
 
 // The action [-1, 1]^3 is scaled onto the task's box ([-1, 1] each in the shipped YAML); the
 // drives step the grasp point by at most 15 mm along x and y from where it is, as motor angles
-// of 0.05 m/rad; the opening is absolute over [0, 0.8] rad, at most 0.4 rad from the measured.
+// of 0.05 m/rad; the opening is absolute over [0, 0.8] rad, at most 0.3 rad from the measured.
 TEST_F(PincerFamilyTest, ActionStepsTheGraspPointAndSetsTheOpening) {
   const observation_t obs = observation();  // drives at 1.0, -2.0 rad (0.05, -0.1 m); open 0.5
   const std::vector<float> a = {1.0F, -0.5F, -1.0F};
@@ -186,7 +186,7 @@ TEST_F(PincerFamilyTest, ActionStepsTheGraspPointAndSetsTheOpening) {
   ASSERT_EQ(r.n_hand, 3);
   EXPECT_NEAR(r.hand_q_target[0], (0.05 + 0.015) / 0.05, 1e-9);
   EXPECT_NEAR(r.hand_q_target[1], (-0.1 - 0.0075) / 0.05, 1e-9);
-  EXPECT_NEAR(r.hand_q_target[2], 0.1, 1e-9);  // closed wanted, 0.4 rad from 0.5
+  EXPECT_NEAR(r.hand_q_target[2], 0.2, 1e-9);  // closed wanted, 0.3 rad from 0.5
   const std::vector<float> open = {0.0F, 0.0F, 0.5F};
   EXPECT_NEAR(family_->action(task("grasp"), obs, open, 0).hand_q_target[2], 0.6, 1e-9);
   // Out of range and non-finite actions: clamped to [-1, 1], NaN as 0.

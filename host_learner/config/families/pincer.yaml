@@ -20,9 +20,10 @@ action:
   reach_x_m: [-0.2, 0.2]
   reach_y_m: [-0.2, 0.2]
   # The jaws' opening is absolute: action -1 closed .. +1 open over this range (the joint's
-  # range), at most max_opening_step_rad from the measured opening per step.
+  # range), at most max_opening_step_rad from the measured opening per step (the jaws freed from
+  # what they squeeze then stay inside the velocity limit: config/robots/pincer.yaml).
   opening_range_rad: [0.0, 0.8]
-  max_opening_step_rad: 0.4
+  max_opening_step_rad: 0.3
 
 observation:
   # Positions and offsets in decimetres at the network's input.

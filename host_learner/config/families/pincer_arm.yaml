@@ -20,7 +20,7 @@ action:
   # 0.045 rad, and while it moved (1 rad/s in most states of run R2's policy) the next
   # observation showed the previous step's action more than its own (action -1: +0.011 rad;
   # the step after, -0.033). The policy sat open by the block for 8k steps, closing 88 times in
-  # 5700 visits (docs/training.md "Pincer", fifth round). The step bound: a finger held by a
+  # 5700 visits (docs/experiments/README.md "The arm pincer's tuning rounds", fifth round). The step bound: a finger held by a
   # contact while its target is farther away overshoots when freed; at 0.3 rad (and without a
   # bound) saturated random actions faulted the controller on velocity_limit
   # (PincerSafety.SaturatedRandomActionsNeverFault), at 0.2 they do not.
@@ -29,7 +29,7 @@ action:
   # Half the action's range is "open". With the range linear over [-1, 1], a policy that
   # approached open held its opening action at +0.83..+0.96 (tanh saturated, M2) and almost never
   # sampled a close by the block; with the open half, policies keep a spread there and try
-  # closes (W1 near the block: mean opening action -0.31; docs/training.md "Pincer", seventh
+  # closes (W1 near the block: mean opening action -0.31; docs/experiments/README.md "The arm pincer's tuning rounds", seventh
   # round).
   open_from_action: 0.0
   # The arm is commanded in joint space: each of shoulder, elbow, wrist turns by at most this
@@ -41,7 +41,7 @@ action:
   # edge_weight per joint at the range's edge, falling linearly to 0 edge_band_rad inside it.
   # Without the cost, policies held joints on their stops (the action moving nothing there) for
   # thousands of steps: the wrist on +1.95 in runs J1, J3, K2, the elbow straight in K2
-  # (docs/training.md "Pincer", sixth round). With it, O3 still held the wrist on a stop by the
+  # (docs/experiments/README.md "The arm pincer's tuning rounds", sixth round). With it, O3 still held the wrist on a stop by the
   # base collar for up to 3144 of 5000 steps.
   shoulder_range_rad: [-12.3, 12.3]
   elbow_range_rad: [-2.8, 2.8]
@@ -88,13 +88,13 @@ tasks:
                                # from 3 x close_near_m on, opening below it costs; linear between
     far_close_weight: 5.0      # per rad of opening below approach_opening, from 3 x close_near_m on.
                                # At 0 (runs Q, T, U, V) policies approached half closed and
-                               # pushed the block away (docs/training.md "Pincer", seventh round)
+                               # pushed the block away (docs/experiments/README.md "The arm pincer's tuning rounds", seventh round)
     close_near_m: 0.015        # "near": the block centre within the grasp radius, between the
                                # fingers (at 0.04 m a closed pincer pushed the block ahead of it)
     approach_opening_rad: 0.8  # fully open (home 0.4 rad): near, every bit of closing pays.
                                # Below it nothing paid closing near the block, and policies sat
                                # there open for 15-30k steps: Z1 (0.5), Z6, Z9 (0.7); Z6 then
-                               # learned to grasp (docs/training.md "Pincer", third round)
+                               # learned to grasp (docs/experiments/README.md "The arm pincer's tuning rounds", third round)
     grasp_offset_m: 0.015      # grasp point ahead of pincer_site
     grasp_radius_m: 0.015      # block centre within 1.5 cm of the grasp point (the block is 4 cm)
     grasp_opening_max_rad: 0.3 # closed on the block (home opening 0.4 rad)

@@ -27,13 +27,13 @@
 //                go into the closed drawer by a way its walls leave open (block_route_m below).
 //                With the straight distance, policies pressed the held block against the
 //                outside of the drawer's side wall, 13 cm from the interior, for thousands of
-//                steps (run J1, docs/training.md "Pincer", sixth round).
+//                steps (run J1, docs/experiments/README.md "The arm pincer's tuning rounds", sixth round).
 //   pull_open    -w_reach |hand_xy - handle_xy| + w_open drawer_open + bonus [success];
 //                success: drawer_open > open_success_m.
 // Every task's reward also pays -edge_weight per arm joint for being in the band of
 // edge_band_rad at the edge of its range (action.*_range_rad), linearly from 0 at the band's
 // inner side to the full weight at the edge: policies pushed joints onto their stops, where the
-// action moves nothing, for thousands of steps (runs J1-K2, docs/training.md "Pincer", sixth
+// action moves nothing, for thousands of steps (runs J1-K2, docs/experiments/README.md "The arm pincer's tuning rounds", sixth
 // round).
 // Selection function (the cycle grasp -> fill_drawer -> pull_open -> grasp): success moves on;
 // failure repeats, except that grasp goes on to fill_drawer when the block is in the drawer, and
@@ -159,7 +159,7 @@ class PincerArmFamily final : public TaskFamily {
     // so a grasp learned at one place is the same features and the same action wherever the
     // block lies. With world positions and the shoulder angle as well, a policy that had learned
     // to grasp the block at one place did not reach it 60 degrees round (runs X1, X2:
-    // docs/training.md "Pincer", seventh round).
+    // docs/experiments/README.md "The arm pincer's tuning rounds", seventh round).
     std::size_t k = 0;
     auto put = [&](double v) { out[k++] = static_cast<float>(v); };
     // Offsets (the goals relative to the pincer, the block's distance from the base, the
