@@ -142,6 +142,30 @@ TEST(PincerKinematics, AWristOnItsStopLeavesThePositionToShoulderAndElbow) {
   EXPECT_LT(worst_ratio, 0.5);
 }
 
+// The 2D pincer's motors move its carriages through joint equalities (0.05 m/rad,
+// models/pincer/robot.xml): the end-effector site the controller reports (ee_pose) and checks
+// against the workspace (the RT gravity model's ee_position_rt) follows the motor angles.
+TEST(PincerKinematics, TheSiteFollowsTheDrivesThroughTheirTransmissions) {
+  const robot::Description d =
+      robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer.yaml");
+  MjcfModel model(d.resolve_path(d.models.kinematics_mjcf), d);
+  Kinematics kinematics(model, d);
+  MujocoGravity gravity(model);
+  for (const std::array<double, 3> q : {std::array<double, 3>{0.0, 0.0, 0.4},
+                                        std::array<double, 3>{2.0, -3.0, 0.1},
+                                        std::array<double, 3>{-4.0, 4.0, 0.8}}) {
+    const Pose p = kinematics.ee_pose(q.data());
+    EXPECT_NEAR(p.pos_m[0], 0.05 * q[0], 1e-9);
+    EXPECT_NEAR(p.pos_m[1], 0.05 * q[1], 1e-9);
+    EXPECT_NEAR(p.pos_m[2], 0.035, 1e-9);
+    double tau[3], rt_pos[3];
+    gravity.gravity_rt(q.data(), tau);
+    ASSERT_TRUE(gravity.ee_position_rt(rt_pos));
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(rt_pos[i], p.pos_m[static_cast<std::size_t>(i)], 1e-12);
+    for (double t : tau) EXPECT_NEAR(t, 0.0, 1e-9) << "gravity loads no axis of the flat stage";
+  }
+}
+
 TEST_F(KinematicModelTest, GravityEqualsMujocosBiasForceAtRest) {
   MujocoGravity gravity(model);
   mjData* data = mj_makeData(model.model());

@@ -5,6 +5,9 @@
 //   - MujocoGravity (RT thread): gravity torques with MuJoCo's recursive Newton-Euler, computed
 //     in mjData's own arena (no heap allocation per call).
 // Joints are matched to the robot description by name; set-up throws naming the file and joint.
+// Joints the MJCF ties to them by joint equalities (a mirror finger, a slide a motor's pulley
+// moves) are placed where the equalities put them before every evaluation, so the end-effector
+// site follows the motors of a belt-driven stage.
 
 #include <array>
 #include <memory>
