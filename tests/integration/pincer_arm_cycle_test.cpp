@@ -2,11 +2,11 @@
 // succeeded in 9000 MTRF steps; a position_hard_limit FAULT at step 9288). A scripted host drives
 // the real stack — sim_bridge (models/scenes/pincer_arm_drawer.xml) + rt_controller, lockstep, over
 // UDP multicast inside scripts/netns-run — through the family's own definitions
-// (host_learner/src/host/family/pincer_arm_family.cpp): TaskFamily::state() reads every observation,
-// TaskFamily::success() judges it, and every command is TaskFamily::action() of a hand-computed
-// 4-D action in [-1, 1] (opening, shoulder, elbow and wrist steps), so the test passes only if
-// the predicates, the action mapping and the scene agree. The script plans its joint steps from
-// site goals with the controller's IK (rt::Kinematics) on the robot's model.
+// (host_learner/src/host/family/pincer_arm_family.cpp): TaskFamily::state() reads every
+// observation, TaskFamily::success() judges it, and every command is TaskFamily::action() of a
+// hand-computed 4-D action in [-1, 1] (opening, shoulder, elbow and wrist steps), so the test
+// passes only if the predicates, the action mapping and the scene agree. The script plans its joint
+// steps from site goals with the controller's IK (rt::Kinematics) on the robot's model.
 //
 // Behaviours:
 // - from the scene's start state the script reaches, in order, grasp success, fill_drawer
@@ -31,26 +31,19 @@
 
 #include <gtest/gtest.h>
 
-#include "host_fixture.hpp"
+#include "family_stack.hpp"
 #include "mtrf/host/family/hand_arm_family.hpp"
-#include "mtrf/host/family/pincer_arm_family.hpp"
-#include "mtrf/host/robot_env.hpp"
-#include "mtrf/host/task_family.hpp"
-#include "mtrf/robot_bindings/bindings.hpp"
-#include "mtrf/robot_description/loader.hpp"
 #include "mtrf/rt_controller/kinematic_model.hpp"
-#include "process.hpp"
 
 namespace mtrf {
 namespace {
 
-using namespace std::chrono_literals;
 
-const std::string kRoot = MTRF_SOURCE_DIR;
 constexpr int kPhaseSteps = 100;  // config/robots/pincer_arm.yaml rates.task_phase_steps
 
-// Action scales of host_learner/config/families/pincer_arm.yaml (action.*): the script turns a wanted
-// opening (absolute, 0..0.8 rad) or joint change into the family's normalized action with them.
+// Action scales of host_learner/config/families/pincer_arm.yaml (action.*): the script turns a
+// wanted opening (absolute, 0..0.8 rad) or joint change into the family's normalized action with
+// them.
 constexpr double kOpeningMax_rad = 0.8;
 constexpr double kOpenFromAction = 0.0;  // action -1 closed .. this open
 constexpr std::array<double, 3> kJointStep_rad = {0.04, 0.06, 0.1};  // shoulder, elbow, wrist
@@ -71,105 +64,52 @@ float unit(double v) {
   return static_cast<float>(std::clamp(v, -1.0, 1.0));
 }
 
-class PincerStack {
+// The family's stack, with the controller's IK on the robot's model for the script.
+class PincerStack : public testing::FamilyStack {
  public:
   PincerStack()
-      : robot_file_(kRoot + "/config/robots/pincer_arm.yaml"),
-        description_(robot::load_description(robot_file_)),
-        ik_description_(with_arm_for_ik(description_)),
+      : FamilyStack("pincer_arm", "pincer_arm_cycle"),
+        ik_description_(with_arm_for_ik(description())),
         ik_model_(ik_description_.resolve_path(ik_description_.models.kinematics_mjcf),
                   ik_description_),
-        ik_(ik_model_, ik_description_),
-        family_(host::make_pincer_arm_family(kRoot + "/host_learner/config/families/pincer_arm.yaml")),
-        sim_({MTRF_SIM_BRIDGE, "--robot", robot_file_, "--scene",
-              kRoot + "/models/scenes/pincer_arm_drawer.xml", "--lockstep", "--seed", "5", "--lcm-url",
-              testing::kUrl},
-             testing::log_path("pincer_cycle_sim")),
-        ctrl_({MTRF_RT_CONTROLLER, "--robot", robot_file_, "--bus", "shm", "--lockstep",
-               "--no-auth", "--lcm-url", testing::kUrl},
-              testing::log_path("pincer_cycle_ctrl")),
-        monitor_(description_),
-        env_(robot::to_message_layout(description_),
-             host::RobotEnvConfig{
-                 description_.id, testing::kUrl, msg::AuthKey::disabled(), 10s, {}, {}}) {}
-  ~PincerStack() {
-    ctrl_.signal(SIGTERM);
-    ctrl_.wait_exit(5s);
-    sim_.signal(SIGTERM);
-    sim_.wait_exit(5s);
-  }
+        ik_(ik_model_, ik_description_) {}
+  void step(int task, std::array<float, 4> a) { FamilyStack::step(task, a); }
 
-  void start() {
-    env_.start_session(1);
-    obs_ = env_.next_observation();
-    env_.wait_until([&] { return env_.bodies().drawer_valid; }, "drawer mocap");
-    state_ = family_->state(obs_, env_.bodies());
-  }
-  // One policy step: the family maps `a` for `task` onto an action_t, the controller applies it
-  // for one policy period, and the next observation becomes the state.
-  void step(int task, std::array<float, 4> a) {
-    env_.send_action(obs_, family_->action(task, obs_, std::span<const float>(a), 0));
-    obs_ = env_.next_observation();
-    state_ = family_->state(obs_, env_.bodies());
-    for (int i = 0; i < 40; ++i) monitor_.spin(0ms);
-    ++steps_;
-    if (std::getenv("MTRF_PINCER_TRACE") != nullptr) {
-      std::cout << steps_ << " t" << task << " a " << a[0] << ' ' << a[1] << ' ' << a[2] << ' '
-                << a[3] << " | site " << state_.hand_pos_m[0] << ' ' << state_.hand_pos_m[1]
-                << " yaw " << state_.wrist_rot_x_rad << " open " << state_.hand_q_rad[0]
-                << " | block " << state_.obj_pos_m[0] << ' ' << state_.obj_pos_m[1] << ' '
-                << state_.obj_pos_m[2] << " | drawer " << state_.drawer_open_m << " | q "
-                << obs_.q[0] << ' ' << obs_.q[1] << ' ' << obs_.q[2] << " | qd " << obs_.qd[0]
-                << ' ' << obs_.qd[1] << ' ' << obs_.qd[2] << ' ' << obs_.qd[3] << '\n';
-    }
-  }
   // The normalized action that moves the site toward (x, y) at yaw `yaw` and the opening toward
   // `opening`: the site's pose one step along the straight line to the goal (kSiteStep_m,
   // kYawStep_rad; a curved path would run into a wall), solved for joint angles from the measured
   // ones, and the joint change scaled as a whole into the family's per-joint steps.
   std::array<float, 4> toward(std::array<double, 2> xy, double yaw, double opening) {
-    const double dx = xy[0] - state_.hand_pos_m[0], dy = xy[1] - state_.hand_pos_m[1];
+    const double dx = xy[0] - state().hand_pos_m[0], dy = xy[1] - state().hand_pos_m[1];
     const double shrink = std::max(1.0, std::hypot(dx, dy) / kSiteStep_m);
-    const double turn = std::clamp(wrap(yaw - state_.wrist_rot_x_rad), -kYawStep_rad, kYawStep_rad);
+    const double turn =
+        std::clamp(wrap(yaw - state().wrist_rot_x_rad), -kYawStep_rad, kYawStep_rad);
     rt::Pose target;
-    target.pos_m = {obs_.ee_pos[0] + dx / shrink, obs_.ee_pos[1] + dy / shrink, obs_.ee_pos[2]};
+    target.pos_m = {observation().ee_pos[0] + dx / shrink, observation().ee_pos[1] + dy / shrink,
+                    observation().ee_pos[2]};
     double turned[4];
-    host::rotate_quat_world(obs_.ee_quat, {0.0, 0.0, turn}, turned);
+    host::rotate_quat_world(observation().ee_quat, {0.0, 0.0, turn}, turned);
     std::copy(std::begin(turned), std::end(turned), target.quat_wxyz.begin());
-    std::vector<double> q(obs_.q.begin(), obs_.q.end());
+    std::vector<double> q(observation().q.begin(), observation().q.end());
     ik_.solve(target, q.data());
     double scale = 1.0;
     for (std::size_t j = 0; j < 3; ++j) {
-      scale = std::max(scale, std::abs(q[j] - obs_.q[j]) / kJointStep_rad[j]);
+      scale = std::max(scale, std::abs(q[j] - observation().q[j]) / kJointStep_rad[j]);
     }
     std::array<float, 4> a{unit((kOpenFromAction + 1.0) * opening / kOpeningMax_rad - 1.0)};
     for (std::size_t j = 0; j < 3; ++j) {
-      a[j + 1] = unit((q[j] - obs_.q[j]) / (scale * kJointStep_rad[j]));
+      a[j + 1] = unit((q[j] - observation().q[j]) / (scale * kJointStep_rad[j]));
     }
     return a;
   }
   double distance_to(std::array<double, 2> xy) const {
-    return std::hypot(xy[0] - state_.hand_pos_m[0], xy[1] - state_.hand_pos_m[1]);
+    return std::hypot(xy[0] - state().hand_pos_m[0], xy[1] - state().hand_pos_m[1]);
   }
 
-  host::TaskFamily& family() { return *family_; }
-  const host::TaskState& state() const { return state_; }
-  testing::Host& monitor() { return monitor_; }
-  int steps() const { return steps_; }
-  std::string logs() { return "--- controller:\n" + ctrl_.log() + "--- sim:\n" + sim_.log(); }
-
  private:
-  std::string robot_file_;
-  robot::Description description_, ik_description_;
+  robot::Description ik_description_;
   rt::MjcfModel ik_model_;
   rt::Kinematics ik_;
-  std::unique_ptr<host::TaskFamily> family_;
-  testing::Process sim_, ctrl_;
-  testing::Host monitor_;
-  host::RobotEnv env_;
-  observation_t obs_{};
-  host::TaskState state_;
-  int steps_ = 0;
 };
 
 // One leg of the script: where the site, its yaw and the opening should go (recomputed from the
@@ -223,9 +163,9 @@ std::function<std::array<double, 4>(const host::TaskState&)> fixed(double x, dou
 constexpr double kOpen = 0.6, kClosed = 0.0;  // rad; the controller clamps 0 to its soft range
 constexpr double kAjar = 0.45;  // rad: tips 0.05 m off the axis, inside the drawer (0.075 m)
 
-// The drawer (models/scenes/pincer_arm_drawer.xml; host_learner/config/families/pincer_arm.yaml drawer.*):
-// frame u along kDrawerYaw (toward its back), v to its left, origin the closed interior's centre;
-// it opens along -u. The knob is at (u, v) = (-0.12, -0.08).
+// The drawer (models/scenes/pincer_arm_drawer.xml; host_learner/config/families/pincer_arm.yaml
+// drawer.*): frame u along kDrawerYaw (toward its back), v to its left, origin the closed
+// interior's centre; it opens along -u. The knob is at (u, v) = (-0.12, -0.08).
 constexpr double kDrawerYaw = 0.5;
 constexpr std::array<double, 2> kDrawerClosed = {0.33, -0.06};
 constexpr double kKnobU = -0.12, kKnobV = -0.08;
@@ -372,8 +312,8 @@ TEST(PincerSafety, SaturatedRandomActionsNeverFault) {
 // the contact drives the opening onto its 0 rad stop (= the YAML hard minimum) for 40 policy
 // steps. Before the stops were made stiff (models/pincer_arm/robot.xml) a finger pressed so against
 // the drawer's side wall read below 0: position_hard_limit FAULT on joint 'pincer'. The wall is
-// part of the fence now, which the pincer passes over (models/scenes/pincer_arm_drawer.xml); the knob
-// is the stiffest contact left to it.
+// part of the fence now, which the pincer passes over (models/scenes/pincer_arm_drawer.xml); the
+// knob is the stiffest contact left to it.
 TEST(PincerSafety, FingerPressedClosedAgainstTheKnobStaysInsideItsStop) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
   PincerStack stack;

@@ -18,30 +18,20 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <random>
-#include <span>
-#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "host_fixture.hpp"
-#include "mtrf/host/robot_env.hpp"
-#include "mtrf/host/task_family.hpp"
-#include "mtrf/robot_bindings/bindings.hpp"
-#include "mtrf/robot_description/loader.hpp"
-#include "process.hpp"
+#include "family_stack.hpp"
 
 namespace mtrf {
 namespace {
 
-using namespace std::chrono_literals;
 using Xy = std::array<double, 2>;
 
-const std::string kRoot = MTRF_SOURCE_DIR;
 constexpr int kPhaseSteps = 100;  // config/robots/pincer.yaml rates.task_phase_steps
 // host_learner/config/families/pincer.yaml: the step per policy step and the opening's range.
 constexpr double kStep_m = 0.015, kOpeningMax_rad = 0.8;
@@ -54,75 +44,18 @@ float unit(double v) {
   return static_cast<float>(std::clamp(v, -1.0, 1.0));
 }
 
-class PincerStack {
+// The family's stack, with the script's helpers for the gantry.
+class PincerStack : public testing::FamilyStack {
  public:
-  PincerStack()
-      : robot_file_(kRoot + "/config/robots/pincer.yaml"),
-        description_(robot::load_description(robot_file_)),
-        family_(host::make_family("pincer", kRoot + "/host_learner/config/families")),
-        sim_({MTRF_SIM_BRIDGE, "--robot", robot_file_, "--scene",
-              kRoot + "/models/scenes/pincer_drawer.xml", "--lockstep", "--seed", "5",
-              "--lcm-url", testing::kUrl},
-             testing::log_path("pincer_sim")),
-        ctrl_({MTRF_RT_CONTROLLER, "--robot", robot_file_, "--bus", "shm", "--lockstep",
-               "--no-auth", "--lcm-url", testing::kUrl},
-              testing::log_path("pincer_ctrl")),
-        monitor_(description_),
-        env_(robot::to_message_layout(description_),
-             host::RobotEnvConfig{
-                 description_.id, testing::kUrl, msg::AuthKey::disabled(), 10s, {}, {}}) {}
-  ~PincerStack() {
-    ctrl_.signal(SIGTERM);
-    ctrl_.wait_exit(5s);
-    sim_.signal(SIGTERM);
-    sim_.wait_exit(5s);
-  }
-
-  void start() {
-    env_.start_session(1);
-    obs_ = env_.next_observation();
-    env_.wait_until([&] { return env_.bodies().drawer_valid; }, "drawer mocap");
-    state_ = family_->state(obs_, env_.bodies());
-  }
-  // One policy step: the family maps `a` for `task` onto an action_t, the controller applies it
-  // for one policy period, and the next observation becomes the state.
-  void step(int task, std::array<float, 3> a) {
-    env_.send_action(obs_, family_->action(task, obs_, std::span<const float>(a), 0));
-    obs_ = env_.next_observation();
-    state_ = family_->state(obs_, env_.bodies());
-    for (int i = 0; i < 40; ++i) monitor_.spin(0ms);
-    ++steps_;
-    if (std::getenv("MTRF_PINCER_TRACE") != nullptr) {
-      std::cout << steps_ << " t" << task << " a " << a[0] << ' ' << a[1] << ' ' << a[2]
-                << " | g " << grasp()[0] << ' ' << grasp()[1] << " open " << state_.hand_q_rad[0]
-                << " | puck " << state_.obj_pos_m[0] << ' ' << state_.obj_pos_m[1] << ' '
-                << state_.obj_pos_m[2] << " | drawer " << state_.drawer_open_m << '\n';
-    }
-  }
+  PincerStack() : FamilyStack("pincer", "pincer") {}
+  void step(int task, std::array<float, 3> a) { FamilyStack::step(task, a); }
   // The action that moves the grasp point toward `xy` (at most one step along each axis) and the
   // jaws toward `opening`.
   std::array<float, 3> toward(Xy xy, double opening) const {
     return {unit((xy[0] - grasp()[0]) / kStep_m), unit((xy[1] - grasp()[1]) / kStep_m),
             unit(2.0 * opening / kOpeningMax_rad - 1.0)};
   }
-  Xy grasp() const { return {state_.hand_pos_m[0], state_.hand_pos_m[1]}; }
-  Xy puck() const { return {state_.obj_pos_m[0], state_.obj_pos_m[1]}; }
-
-  host::TaskFamily& family() { return *family_; }
-  const host::TaskState& state() const { return state_; }
-  testing::Host& monitor() { return monitor_; }
-  int steps() const { return steps_; }
-
- private:
-  std::string robot_file_;
-  robot::Description description_;
-  std::unique_ptr<host::TaskFamily> family_;
-  testing::Process sim_, ctrl_;
-  testing::Host monitor_;
-  host::RobotEnv env_;
-  observation_t obs_{};
-  host::TaskState state_;
-  int steps_ = 0;
+  Xy grasp() const { return {state().hand_pos_m[0], state().hand_pos_m[1]}; }
 };
 
 // One leg of the script: where the grasp point and the opening should go (recomputed from the
@@ -130,7 +63,7 @@ class PincerStack {
 struct Leg {
   std::function<Xy(const host::TaskState&)> goal;
   double opening_rad;
-  int hold_steps = 0;      // > 0: done after this many steps (closing on something), else on arrival
+  int hold_steps = 0;  // > 0: done after this many steps (closing on something), else on arrival
   double within_m = 0.003;  // arrival: the grasp point this close to the goal
 };
 
@@ -184,14 +117,15 @@ TEST(PincerCycle, ScriptedHostCompletesEveryTaskOfTheCycleWithinAPhaseEach) {
   const std::vector<Leg> fill_closed = {{fixed({kInterior[0], 0.03}), kClosed, 0, 0.01},
                                         {fixed({kInterior[0], kInterior[1] + 0.005}), kClosed}};
   // Let go, back out of the drawer, come up behind the handle post, close on it, pull.
-  const std::vector<Leg> pull_handle = {
-      {fixed({kInterior[0], kInterior[1]}), kOpen, 4},
-      {fixed({kInterior[0], 0.0}), kOpen, 0, 0.01},
-      {at_handle(0.05), kOpen, 0, 0.01},
-      {at_handle(0.0), kOpen},
-      {at_handle(0.0), kClosed, 5},
-      {[](const host::TaskState& s) { return Xy{s.hand_pos_m[0], s.hand_pos_m[1] - 0.03}; },
-       kClosed}};
+  const std::vector<Leg> pull_handle = {{fixed({kInterior[0], kInterior[1]}), kOpen, 4},
+                                        {fixed({kInterior[0], 0.0}), kOpen, 0, 0.01},
+                                        {at_handle(0.05), kOpen, 0, 0.01},
+                                        {at_handle(0.0), kOpen},
+                                        {at_handle(0.0), kClosed, 5},
+                                        {[](const host::TaskState& s) {
+                                           return Xy{s.hand_pos_m[0], s.hand_pos_m[1] - 0.03};
+                                         },
+                                         kClosed}};
   // Let go of the handle, back off, come up behind the puck in the open drawer, grasp it.
   // (Round the post: straight back from it, then across behind the puck.)
   const std::vector<Leg> grasp_in_drawer = {{at_handle(0.0), kOpen, 4},
