@@ -37,7 +37,9 @@
        ratio, as stiff and engaged the same 0.01 rad (0.5 mm) inside: a contact pushing a finger
        (the puck pressed against its outside by the gantry, up to 60 N) is held by the finger's
        stop instead of turning the motor past its range through the equality. The equalities
-       are as stiff as the stops. -->
+       are stiffer still (2 ms, impedance 0.99-0.999): with 5 ms, the fingers' and carriages'
+       small masses let the jaws' motor turn 0.23 rad past the fingers stopped on a squeezed
+       puck, so the opening read 0.17 rad with the puck held at 0.4. -->
   <default>
     <default class="pincer_drive">
       <joint type="hinge" axis="0 0 1" limited="true" armature="0.00125" damping="0.02"
@@ -107,13 +109,15 @@
 
   <equality>
     <joint name="x_transmission" joint1="x_axis" joint2="x_drive" polycoef="0 0.05 0 0 0"
-           solref="0.005 1"/>
+           solref="0.002 1" solimp="0.99 0.999 0.001"/>
     <joint name="y_transmission" joint1="y_axis" joint2="y_drive" polycoef="0 0.05 0 0 0"
-           solref="0.005 1"/>
+           solref="0.002 1" solimp="0.99 0.999 0.001"/>
     <joint name="finger_left_transmission" joint1="finger_left" joint2="pincer"
-           polycoef="0 0.05 0 0 0" solref="0.005 1"/>
+           polycoef="0 0.05 0 0 0"
+           solref="0.002 1" solimp="0.99 0.999 0.001"/>
     <joint name="finger_right_transmission" joint1="finger_right" joint2="pincer"
-           polycoef="0 0.05 0 0 0" solref="0.005 1"/>
+           polycoef="0 0.05 0 0 0"
+           solref="0.002 1" solimp="0.99 0.999 0.001"/>
   </equality>
 
   <!-- YAML joint order, ctrlrange = +-torque_Nm, gear 1 (ctrl in N·m). -->

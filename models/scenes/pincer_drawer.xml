@@ -88,12 +88,14 @@
     </body>
 
     <!-- Puck: radius 0.025 m, 0.05 m high, 0.05 kg; it slides on the table and does not tip
-         when pushed at the gripper's height (push height x friction < radius). -->
+         when pushed at the gripper's height (push height x friction < radius). Its contacts are
+         as stiff as the fence's: with MuJoCo's default, scaled by the puck's small mass, the
+         jaws squeezing it (up to 18 N) sank 9 mm into it. -->
     <body name="object" pos="-0.08 0.05 0.025">
       <freejoint name="object_joint"/>
       <geom name="puck_geom" type="cylinder" size="0.025 0.025" mass="0.05" contype="8"
             conaffinity="31" condim="4" friction="0.5 0.01 0.0002"
-            rgba="0.9 0.55 0.1 1"/>
+            solref="0.002 1" solmix="1000000" rgba="0.9 0.55 0.1 1"/>
       <site name="object_site" pos="0 0 0" size="0.008" rgba="1 0 0 0.5"/>
     </body>
     <camera name="scene_camera" mode="fixed" pos="0 -0.7 0.8" xyaxes="1 0 0 0 0.75 0.66"/>

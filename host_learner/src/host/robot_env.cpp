@@ -57,7 +57,11 @@ void RobotEnv::on_safety_event(const lcm::ReceiveBuffer* rbuf, const std::string
   safety_event_t e;
   if (!msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, e))
     return;
-  if (e.active && e.reaction == safety_event_t::REACTION_FAULT) fault_cause_ = e.detail;
+  if (e.active && e.reaction == safety_event_t::REACTION_FAULT) {
+    char numbers[96];
+    std::snprintf(numbers, sizeof numbers, " (measured %.4g, limit %.4g)", e.measured, e.limit);
+    fault_cause_ = e.detail + numbers;
+  }
 }
 
 std::string RobotEnv::fault_text(int64_t fault_bits) const {
