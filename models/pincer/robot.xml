@@ -37,9 +37,13 @@
        ratio, as stiff and engaged the same 0.01 rad (0.5 mm) inside: a contact pushing a finger
        (the puck pressed against its outside by the gantry, up to 60 N) is held by the finger's
        stop instead of turning the motor past its range through the equality. The equalities
-       are stiffer still (2 ms, impedance 0.99-0.999): with 5 ms, the fingers' and carriages'
+       are stiffer still (2 ms, impedance 0.99-0.999):  with 5 ms, the fingers' and carriages'
        small masses let the jaws' motor turn 0.23 rad past the fingers stopped on a squeezed
-       puck, so the opening read 0.17 rad with the puck held at 0.4. -->
+       puck, so the opening read 0.17 rad with the puck held at 0.4.
+       The jaws' stops (the motor's and each finger's) engage 0.02 rad (1 mm) inside and are
+       stiffer (2 ms): the gantry can slam a finger outward onto its stop at 6 rad/s (a puck
+       between the open jaws pushed sideways), and with the 0.01 rad margin that went 0.3 mrad
+       past the hard range (a position_hard_limit FAULT in training). -->
   <default>
     <default class="pincer_drive">
       <joint type="hinge" axis="0 0 1" limited="true" armature="0.00125" damping="0.02"
@@ -75,7 +79,8 @@
         <geom class="pincer_drive" name="pincer_y_pulley_geom"/>
       </body>
       <body name="pincer_jaw_pulley" pos="-0.2 -0.3 0.12">
-        <joint class="pincer_drive" name="pincer" range="0 0.8" armature="0.0005" damping="0.005"/>
+        <joint class="pincer_drive" name="pincer" range="0 0.8" armature="0.0005" damping="0.005"
+               margin="0.02" solreflimit="0.002 1"/>
         <geom class="pincer_drive" name="pincer_jaw_pulley_geom" size="0.01 0.005" mass="0.02"/>
       </body>
       <body name="pincer_x_carriage" pos="0 0 0.12">
@@ -95,11 +100,13 @@
           <!-- Fingers: 8 mm plates, inner faces 5 mm off the axis when closed (0 rad), 45 mm at
                0.8 rad: a 50 mm puck is held at 0.4 rad, the 30 mm handle post at 0.2 rad. -->
           <body name="pincer_finger_left" pos="-0.009 0 -0.05">
-            <joint class="pincer_gantry" name="finger_left" axis="-1 0 0" range="0 0.04"/>
+            <joint class="pincer_gantry" name="finger_left" axis="-1 0 0" range="0 0.04"
+                   margin="0.001" solreflimit="0.002 1"/>
             <geom class="pincer_jaw" name="pincer_finger_left_geom" size="0.004 0.03 0.03" mass="0.03"/>
           </body>
           <body name="pincer_finger_right" pos="0.009 0 -0.05">
-            <joint class="pincer_gantry" name="finger_right" axis="1 0 0" range="0 0.04"/>
+            <joint class="pincer_gantry" name="finger_right" axis="1 0 0" range="0 0.04"
+                   margin="0.001" solreflimit="0.002 1"/>
             <geom class="pincer_jaw" name="pincer_finger_right_geom" size="0.004 0.03 0.03" mass="0.03"/>
           </body>
         </body>
