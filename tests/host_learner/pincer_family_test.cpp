@@ -95,6 +95,20 @@ TEST_F(PincerFamilyTest, GraspPaysReachingArrivingOpenAndClosingOnThePuck) {
   EXPECT_FALSE(family_->success(g, stale));
 }
 
+// The grasp's reach term is the approach: from ahead of the puck or beside it, by the point 5 cm
+// behind it (the jaws open toward +y); from behind it, within 1.5 cm of its x, straight.
+TEST_F(PincerFamilyTest, GraspPaysTheApproachFromBehindThePuckNotThroughIt) {
+  const int g = task("grasp");
+  // 10 cm ahead of the puck, open: to 5 cm behind it (0.15) and in (0.05).
+  EXPECT_NEAR(family_->reward(g, at({0.0, 0.0}, {0.0, 0.1}, 0.8, 0.0)), -2.0, 1e-12);
+  // 10 cm beside it: to the point behind it, then in.
+  EXPECT_NEAR(family_->reward(g, at({0.0, 0.0}, {0.1, 0.0}, 0.8, 0.0)),
+              -10.0 * (std::hypot(0.1, 0.05) + 0.05), 1e-12);
+  // 5 cm behind it, 1 cm off its x: straight in.
+  EXPECT_NEAR(family_->reward(g, at({0.0, 0.0}, {0.01, -0.05}, 0.8, 0.0)),
+              -10.0 * std::hypot(0.01, 0.05), 1e-12);
+}
+
 // fill_drawer: -2 |g - puck| - 10 route - 10 open + 5 [puck in the closed interior, drawer closed].
 TEST_F(PincerFamilyTest, FillDrawerWantsThePuckInTheClosedDrawer) {
   const int f = task("fill_drawer");

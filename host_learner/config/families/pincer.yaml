@@ -39,9 +39,13 @@ drawer:
 tasks:
   grasp:
     enable: [gantry, jaws]
-    reach_weight: 10.0          # per metre, grasp point to puck centre
+    reach_weight: 10.0          # per metre of the grasp point's approach to the puck centre
     jaws_weight: 1.0            # per radian from the wanted opening (closed when near, else open)
     near_m: 0.02                # "near": the puck between the jaws
+    # The approach (pincer_family.cpp): straight in from behind the puck (within approach_lane_m
+    # of its x, not ahead of it), from elsewhere by the point approach_back_m behind it.
+    approach_back_m: 0.05
+    approach_lane_m: 0.015
     grasp_radius_m: 0.015       # success: puck centre within this of the grasp point ...
     grasp_opening_max_rad: 0.55 # ... and the jaws closed on it (they stop on the puck at 0.4)
     success_bonus: 5.0

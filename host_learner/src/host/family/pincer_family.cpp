@@ -2,13 +2,18 @@
 // cyclic graph. It gives no reward formulas, and the released code has no pincer environment.
 // The rewards follow appendix A's form (negative distances plus a success bonus), each with a
 // gripper-to-object term:
-//   grasp        -w_reach |g - puck| - w_jaws |opening - wanted(|g - puck|)| + bonus [success]
+//   grasp        -w_reach approach(g, puck) - w_jaws |opening - wanted(|g - puck|)|
+//                + bonus [success]
 //   fill_drawer  -w_reach |g - puck| - w_puck route(puck) - w_drawer drawer_open + bonus [success]
 //   pull_open    -w_reach |g - handle| - w_jaws |opening - wanted(|g - handle|)|
 //                + w_open drawer_open + bonus [success]
 // with g the grasp point (xy), wanted(d) = the closed end of the opening range within near_m of
 // the object, the open end farther away (arrive open, close on it), distances in metres and the
-// opening in radians.
+// opening in radians. approach(g, puck): the way the grasp point still has to go to take the
+// puck between the jaws, which open toward +y: from behind the puck (g within approach_lane_m of
+// its x and not ahead of it) straight to it; from anywhere else to the point approach_back_m
+// behind it first, then in. With the straight distance, a gripper coming from ahead of the puck
+// was paid for pushing it with the palm: reset-free, the pucks ended against the walls.
 // Success: grasp: the puck's centre within grasp_radius_m of g and the opening below
 // grasp_opening_max_rad (closed on it: a puck between the jaws stops them at 0.4 rad);
 // fill_drawer: the puck's centre inside the closed drawer's interior and the drawer closed
@@ -83,6 +88,8 @@ class PincerFamily final : public TaskFamily {
     grasp_w_reach_ = config.number(g + "reach_weight", 0.0, 100.0);
     grasp_w_jaws_ = config.number(g + "jaws_weight", 0.0, 100.0);
     grasp_near_m_ = config.number(g + "near_m", 0.0, 0.2);
+    grasp_approach_back_m_ = config.number(g + "approach_back_m", 0.0, 0.2);
+    grasp_approach_lane_m_ = config.number(g + "approach_lane_m", 0.0, 0.1);
     grasp_radius_m_ = config.number(g + "grasp_radius_m", 0.0, 0.2);
     grasp_opening_max_rad_ = config.number(g + "grasp_opening_max_rad", 0.0, 2.0);
     grasp_bonus_ = config.number(g + "success_bonus", 0.0, 1000.0);
@@ -147,7 +154,9 @@ class PincerFamily final : public TaskFamily {
     put(s.hand_q_rad[0]);
     // The velocities: a move may not have settled by the next observation (absent in CSV
     // states: zeros). The carriages' in the same scaled metres, the jaws' in rad/s.
-    auto qd = [&](std::size_t j) { return j < s.joint_qd_rad_s.size() ? s.joint_qd_rad_s[j] : 0.0; };
+    auto qd = [&](std::size_t j) {
+      return j < s.joint_qd_rad_s.size() ? s.joint_qd_rad_s[j] : 0.0;
+    };
     put(scale_per_m_ * drive_m_per_rad_ * qd(0));
     put(scale_per_m_ * drive_m_per_rad_ * qd(1));
     put(qd(2));
@@ -177,8 +186,8 @@ class PincerFamily final : public TaskFamily {
     switch (task) {
       case kGrasp: {
         const double d = distance(grasp, puck);
-        return -grasp_w_reach_ * d - grasp_w_jaws_ * std::abs(opening - wanted(d, grasp_near_m_)) +
-               grasp_bonus_ * bonus;
+        return -grasp_w_reach_ * approach_m(grasp, puck) -
+               grasp_w_jaws_ * std::abs(opening - wanted(d, grasp_near_m_)) + grasp_bonus_ * bonus;
       }
       case kFillDrawer:
         return -fill_w_reach_ * distance(grasp, puck) - fill_w_puck_ * route_m(s) -
@@ -197,8 +206,7 @@ class PincerFamily final : public TaskFamily {
     if (!s.object_valid) return false;
     switch (task) {
       case kGrasp: return held(s);
-      case kFillDrawer:
-        return puck_in_interior(s, 0.0) && s.drawer_open_m < closed_tolerance_m_;
+      case kFillDrawer: return puck_in_interior(s, 0.0) && s.drawer_open_m < closed_tolerance_m_;
       case kPullOpen: return s.drawer_open_m > open_success_m_;
       default: break;
     }
@@ -247,8 +255,8 @@ class PincerFamily final : public TaskFamily {
     out.hand_q_target.resize(kJoints);
     for (std::size_t j = 0; j < 2; ++j) {
       const double step_m = gantry ? max_step_m_ * u[j] : 0.0;
-      const double goal_m = std::clamp(obs.q[j] * drive_m_per_rad_ + step_m, reach_m_[j][0],
-                                       reach_m_[j][1]);
+      const double goal_m =
+          std::clamp(obs.q[j] * drive_m_per_rad_ + step_m, reach_m_[j][0], reach_m_[j][1]);
       out.hand_q_target[j] = gantry ? goal_m / drive_m_per_rad_ : obs.q[j];
     }
     out.hand_q_target[2] = jaws ? opening_target(obs.q[2], u[2]) : obs.q[2];
@@ -281,6 +289,14 @@ class PincerFamily final : public TaskFamily {
   // open beyond.
   double wanted(double d, double near_m) const {
     return d <= near_m ? opening_range_rad_[0] : opening_range_rad_[1];
+  }
+  // The grasp point's way to the puck (the file's header): straight from behind it, else by the
+  // point approach_back_m behind it.
+  double approach_m(Xy g, Xy puck) const {
+    if (std::abs(g[0] - puck[0]) <= grasp_approach_lane_m_ && g[1] <= puck[1])
+      return distance(g, puck);
+    const Xy behind = {puck[0], puck[1] - grasp_approach_back_m_};
+    return distance(g, behind) + grasp_approach_back_m_;
   }
   static Xy grasp_xy(const TaskState& s) { return {s.hand_pos_m[0], s.hand_pos_m[1]}; }
   static Xy puck_xy(const TaskState& s) { return {s.obj_pos_m[0], s.obj_pos_m[1]}; }
@@ -324,6 +340,7 @@ class PincerFamily final : public TaskFamily {
   std::array<double, 2> opening_range_rad_{};
   Xy interior_closed_{}, interior_half_{}, handle_closed_{};
   double grasp_w_reach_ = 0, grasp_w_jaws_ = 0, grasp_near_m_ = 0, grasp_radius_m_ = 0;
+  double grasp_approach_back_m_ = 0, grasp_approach_lane_m_ = 0;
   double grasp_opening_max_rad_ = 0, grasp_bonus_ = 0;
   double fill_w_reach_ = 0, fill_w_puck_ = 0, fill_w_drawer_ = 0, fill_lane_half_width_m_ = 0;
   double fill_mouth_margin_m_ = 0, closed_tolerance_m_ = 0, fill_bonus_ = 0;
