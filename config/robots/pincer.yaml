@@ -9,7 +9,7 @@
 # docs/robot_description.md. The paper gives no hardware figures: ranges, limits and gains are
 # plausible choices for a small belt-driven stage. They are set so that a policy step's largest
 # move (host_learner/config/families/pincer.yaml: 15 mm = 0.3 rad of a drive) finishes within its
-# 100 ms: the limiter's jerk-limited profile takes about 85 ms, and the PD (near critical damping
+# 100 ms: the limiter's jerk-limited profile takes about 75 ms, and the PD (near critical damping
 # on the drive's 0.002 kg m^2) follows within a few milliseconds.
 
 name: pincer
@@ -64,9 +64,9 @@ joints:
       position_min_rad: -4.2
       position_max_rad: 4.2
       soft_margin_rad: 0.1
-      # 0.3 m/s; also the fastest a finger pushed by an object the gantry drives it into can
-      # backdrive the jaws' motor (6 rad/s; see the jaws' velocity).
-      velocity_rad_s: 6.0
+      # 0.4 m/s; also the fastest a finger pushed by an object the gantry drives it into can
+      # backdrive the jaws' motor (8 rad/s; see the jaws' velocity).
+      velocity_rad_s: 8.0
       acceleration_rad_s2: 400.0
       jerk_rad_s3: 20000.0
       torque_Nm: 3.0
@@ -75,7 +75,7 @@ joints:
     gains:
       # Critically damped on the x axis' 0.0022 kg m^2 (pulley + 0.38 kg of carriages
       # reflected through 0.05 m/rad): a drive freed from a held contact with its target
-      # 0.3 rad away peaks near 7 rad/s, inside velocity_limit's 1.5 x 6 rad/s.
+      # 0.3 rad away peaks near 7 rad/s, inside velocity_limit's 1.5 x 8 rad/s.
       kp_Nm_per_rad: 10.0
       kd_Nm_s_per_rad: 0.3
   - name: y_drive
@@ -88,7 +88,7 @@ joints:
       position_min_rad: -4.2
       position_max_rad: 4.2
       soft_margin_rad: 0.1
-      velocity_rad_s: 6.0
+      velocity_rad_s: 8.0
       acceleration_rad_s2: 400.0
       jerk_rad_s3: 20000.0
       torque_Nm: 3.0
@@ -107,11 +107,12 @@ joints:
       position_min_rad: 0.0   # closed
       position_max_rad: 0.8   # fully open: inner faces 2 x 45 mm apart
       soft_margin_rad: 0.02
-      # The jaws close at up to 7 rad/s by themselves (gains below) while the gantry can push
-      # a finger inward at up to 6 rad/s (a puck pinned against its outside): velocity_limit's
-      # 1.5 x 10 rad/s leaves room for both. With 6 rad/s here, and then 8, each backdrive
-      # faulted the controller (12.5 rad/s measured).
-      velocity_rad_s: 10.0
+      # The jaws move at up to 7 rad/s by themselves (gains below), and the gantry can backdrive
+      # them at up to its own 8 rad/s on top: a puck pinned against a finger's outside pushes it
+      # in, the handle post wedged between the fingers pushes them apart. velocity_limit's
+      # 1.5 x 14 rad/s leaves room for both and the transients; at 1.5 x 6, 8 and 10 rad/s each
+      # such backdrive faulted the controller (12.5 and 15.0 rad/s measured).
+      velocity_rad_s: 14.0
       acceleration_rad_s2: 200.0
       jerk_rad_s3: 10000.0
       torque_Nm: 1.0
