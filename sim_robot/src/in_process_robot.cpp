@@ -95,8 +95,9 @@ InProcessRobot::InProcessRobot(robot::Description d, lcm::LCM& host_lcm, InProce
                                "' (multicast route missing? see scripts/netns-run)");
   }
   stack_ = std::make_unique<Stack>(d_, config_, stack_lcm_);
-  for (std::string_view name : {msg::kChannelObservation, msg::kChannelControllerStatus,
-                                msg::kChannelSafetyEvent, msg::kChannelMocap, msg::kChannelSimState})
+  for (std::string_view name :
+       {msg::kChannelObservation, msg::kChannelControllerStatus, msg::kChannelSafetyEvent,
+        msg::kChannelMocap, msg::kChannelSimState})
     stack_lcm_.subscribe(channel(d_, name), &InProcessRobot::to_host, this);
   for (std::string_view name : {msg::kChannelAction, msg::kChannelCommand, msg::kChannelSimCommand})
     host_side_subscriptions_.push_back(

@@ -268,8 +268,8 @@ TEST_F(PincerArmFamilyTest, ActionStepsTheArmJointsAndSetsTheOpening) {
 }
 
 // The arm's targets stay inside action.<joint>_range_rad, which lies inside the robot's soft
-// ranges (config/robots/pincer_arm.yaml): saturated actions from any joint angle, even one beyond the
-// robot's hard range, never ask for a target the controller would clamp.
+// ranges (config/robots/pincer_arm.yaml): saturated actions from any joint angle, even one beyond
+// the robot's hard range, never ask for a target the controller would clamp.
 TEST_F(PincerArmFamilyTest, ArmTargetsStayInsideTheRobotsSoftRanges) {
   const robot::Description d =
       robot::load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer_arm.yaml");

@@ -228,10 +228,24 @@ TEST_F(PincerFamilyTest, FeaturesFollowTheDocumentedLayout) {
   s.prev_action = {0.1, -0.2, 0.3};
   std::vector<float> f(18);
   family_->features(s, f);
-  const std::vector<double> want = {0.5,  -1.0, -1.3,  1.5,  (kHandleX - 0.05) * 10,
+  const std::vector<double> want = {0.5,
+                                    -1.0,
+                                    -1.3,
+                                    1.5,
+                                    (kHandleX - 0.05) * 10,
                                     (kHandleY - 0.02 + 0.1) * 10,
-                                    (kCx + 0.08) * 10, (kCy - 0.05) * 10, -0.8, 0.5, 0.2, 0.5,
-                                    0.1, -0.2, 1.5, 0.1, -0.2, 0.3};
+                                    (kCx + 0.08) * 10,
+                                    (kCy - 0.05) * 10,
+                                    -0.8,
+                                    0.5,
+                                    0.2,
+                                    0.5,
+                                    0.1,
+                                    -0.2,
+                                    1.5,
+                                    0.1,
+                                    -0.2,
+                                    0.3};
   for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(f[i], want[i], 1e-6) << "feature " << i;
   // No previous action (a session's first step): zeros.
   s.prev_action.clear();

@@ -11,9 +11,10 @@ namespace {
 class CycleFamily final : public TaskFamily {
  public:
   CycleFamily()
-      : TaskFamily("cycle", TaskGraph({"a", "b", "c", "p"},
-                                      {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {3, 0}, {1, 3}, {3, 1},
-                                       {2, 3}, {3, 2}})) {
+      : TaskFamily(
+            "cycle",
+            TaskGraph({"a", "b", "c", "p"},
+                      {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {3, 0}, {1, 3}, {3, 1}, {2, 3}, {3, 2}})) {
     box_.lo.assign(2, -1.0);
     box_.hi.assign(2, 1.0);
   }
@@ -49,7 +50,7 @@ TEST(Schedule, MtrfLearnsOnePolicyPerTaskAndFollowsTheSelectionFunction) {
   Schedule s(Method::Mtrf, f);
   ASSERT_EQ(s.slots().size(), 4U);
   EXPECT_EQ(s.slots()[1].name, "b");
-  EXPECT_TRUE(s.slots()[3].novelty);   // the perturbation task learns from RND novelty
+  EXPECT_TRUE(s.slots()[3].novelty);  // the perturbation task learns from RND novelty
   EXPECT_FALSE(s.slots()[0].novelty);
   TaskState st;
   EXPECT_EQ(s.next(-1, st), 0);

@@ -47,10 +47,10 @@ using C = controller_status_t;
 const std::string kRoot = MTRF_SOURCE_DIR;
 const std::string kRobotFile = kRoot + "/config/robots/pincer_arm.yaml";
 const std::string kRobotId = "pincer_arm0";  // the controller and the sim
-const std::string kHostId = "relayed0";  // the host; the relay joins the two
-constexpr int kSteps = 200;              // policy steps the host trains
-constexpr int kFaultToStep = 150;        // faults on session steps [1, 150): all seen by both ends
-constexpr auto kDeadline = 50s;          // wall clock for the whole training run
+const std::string kHostId = "relayed0";      // the host; the relay joins the two
+constexpr int kSteps = 200;                  // policy steps the host trains
+constexpr int kFaultToStep = 150;  // faults on session steps [1, 150): all seen by both ends
+constexpr auto kDeadline = 50s;    // wall clock for the whole training run
 
 // "relay: OBS forwarded=1 dropped=2 ..." -> {forwarded: 1, dropped: 2, ...}
 std::map<std::string, long long> relay_counts(const std::string& log, const std::string& lane) {

@@ -40,8 +40,8 @@ const std::string kRobot = kRoot + "/config/robots/pincer_arm.yaml";
 std::unique_ptr<testing::Process> start_sim(const std::string& tag) {
   return std::make_unique<testing::Process>(
       std::vector<std::string>{MTRF_SIM_BRIDGE, "--robot", kRobot, "--scene",
-                               kRoot + "/models/scenes/pincer_arm_drawer.xml", "--lockstep", "--seed",
-                               "5", "--lcm-url", testing::kUrl},
+                               kRoot + "/models/scenes/pincer_arm_drawer.xml", "--lockstep",
+                               "--seed", "5", "--lcm-url", testing::kUrl},
       testing::log_path("kill_sim_" + tag));
 }
 std::unique_ptr<testing::Process> start_controller(const std::string& tag) {

@@ -38,7 +38,6 @@
 namespace mtrf {
 namespace {
 
-
 constexpr int kPhaseSteps = 100;  // config/robots/pincer_arm.yaml rates.task_phase_steps
 
 // Action scales of host_learner/config/families/pincer_arm.yaml (action.*): the script turns a

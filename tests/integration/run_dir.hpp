@@ -20,8 +20,8 @@ inline std::filesystem::path fresh_run_dir(const std::string& name) {
 
 // Sum of the replay sizes of every pincer task in `run` (files opened with the run's capacity).
 inline std::int64_t committed_transitions(const std::filesystem::path& run, std::int64_t capacity) {
-  const auto f =
-      host::make_family("pincer_arm", std::string(MTRF_SOURCE_DIR) + "/host_learner/config/families");
+  const auto f = host::make_family("pincer_arm",
+                                   std::string(MTRF_SOURCE_DIR) + "/host_learner/config/families");
   std::int64_t n = 0;
   for (int t = 0; t < f->num_tasks(); ++t) {
     const std::filesystem::path p = run / (f->task_name(t) + ".replay");

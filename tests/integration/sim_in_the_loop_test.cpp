@@ -1,8 +1,8 @@
 // Sim-in-the-loop end to end, real processes over real transports: sim_bridge (MuJoCo + virtual
 // motor firmware) and rt_controller (unchanged) meet on the shared-memory buses in lockstep; this
 // test is the host, over real UDP multicast inside a private network namespace (CTest runs it
-// through scripts/netns-run). It checks the behaviours docs/design.md §4 and §6 promise a host, with
-// deadlines, and that a killed sim_bridge faults the controller.
+// through scripts/netns-run). It checks the behaviours docs/design.md §4 and §6 promise a host,
+// with deadlines, and that a killed sim_bridge faults the controller.
 
 #include <chrono>
 #include <cmath>
@@ -159,7 +159,8 @@ TEST(SimInTheLoop, LockstepHomesFollowsActionsHoldsAndFaultsWhenTheSimDies) {
     recorder.lcm.handleTimeout(20);
   ASSERT_TRUE(recorder.reply_timeout && recorder.first_fault && recorder.before_fault)
       << "event " << recorder.reply_timeout.has_value() << ", first FAULT status "
-      << recorder.first_fault.has_value() << ", status before " << recorder.before_fault.has_value();
+      << recorder.first_fault.has_value() << ", status before "
+      << recorder.before_fault.has_value();
   const int missing_limit = d.watchdogs.reply_missing_cycles;
   ASSERT_EQ(missing_limit, 5);
   EXPECT_EQ(recorder.reply_timeout->measured, missing_limit) << "FAULT at the 5th missing cycle";
@@ -170,11 +171,12 @@ TEST(SimInTheLoop, LockstepHomesFollowsActionsHoldsAndFaultsWhenTheSimDies) {
   EXPECT_LT(recorder.before_fault->worst_reply_age_us, missing_limit * cycle_us);
   EXPECT_GE(recorder.first_fault->worst_reply_age_us, missing_limit * cycle_us);
   EXPECT_LT(recorder.first_fault->worst_reply_age_us, (missing_limit + status_cycles) * cycle_us);
-  std::printf("[ sim died ] reply_timeout FAULT at %g missing cycles (limit %g); worst reply age "
-              "%lld us in the last status before, %lld us in the first FAULT status\n",
-              recorder.reply_timeout->measured, recorder.reply_timeout->limit,
-              static_cast<long long>(recorder.before_fault->worst_reply_age_us),
-              static_cast<long long>(recorder.first_fault->worst_reply_age_us));
+  std::printf(
+      "[ sim died ] reply_timeout FAULT at %g missing cycles (limit %g); worst reply age "
+      "%lld us in the last status before, %lld us in the first FAULT status\n",
+      recorder.reply_timeout->measured, recorder.reply_timeout->limit,
+      static_cast<long long>(recorder.before_fault->worst_reply_age_us),
+      static_cast<long long>(recorder.first_fault->worst_reply_age_us));
 
   ctrl.signal(SIGTERM);
   EXPECT_EQ(ctrl.wait_exit(10s), 0) << ctrl.log();
@@ -193,9 +195,10 @@ TEST(SimInTheLoop, PincerOpensToTheHandTargetOfItsActions) {
   std::vector<double> targets;
   for (const robot::Joint& j : d.joints) targets.push_back(j.home_rad);
   Host host(d);
-  testing::Process sim({MTRF_SIM_BRIDGE, "--robot", robot, "--scene",
-                        root + "/models/scenes/pincer_arm_drawer.xml", "--lockstep", "--lcm-url", kUrl},
-                       log_path("pincer_sim"));
+  testing::Process sim(
+      {MTRF_SIM_BRIDGE, "--robot", robot, "--scene", root + "/models/scenes/pincer_arm_drawer.xml",
+       "--lockstep", "--lcm-url", kUrl},
+      log_path("pincer_sim"));
   testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--lockstep",
                          "--no-auth", "--lcm-url", kUrl},
                         log_path("pincer_ctrl"));

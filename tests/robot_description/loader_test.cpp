@@ -311,7 +311,8 @@ TEST(LoadDescriptionRules, DocumentThatIsNotAMapIsRejected) {
 }
 
 TEST(WithId, ServesTheSameRobotUnderAnotherIdAndRefusesANonIdentifier) {
-  const Description d = load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer_arm.yaml");
+  const Description d =
+      load_description(std::string(MTRF_SOURCE_DIR) + "/config/robots/pincer_arm.yaml");
   const Description copy = with_id(d, "pincer_arm1");
   EXPECT_EQ(copy.id, "pincer_arm1");
   EXPECT_EQ(copy.joints.size(), d.joints.size());

@@ -1,5 +1,5 @@
-// The robot files shipped in config/robots/ load and carry the figures docs/design.md §4, §6, §7 and
-// §10 give.
+// The robot files shipped in config/robots/ load and carry the figures docs/design.md §4, §6, §7
+// and §10 give.
 #include <numbers>
 #include <set>
 

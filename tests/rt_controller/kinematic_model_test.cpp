@@ -97,8 +97,8 @@ TEST_F(KinematicModelTest, IkStaysBoundedAndInsideSoftLimitsForUnreachableTarget
   EXPECT_LT(again.position_error_m, 1e-3);
 }
 
-// The planar pincer (models/pincer_arm/robot.xml), its wrist on the soft stop, asked for a pose that
-// needs the wrist 0.1 rad beyond it (the pose at wrist 2.05 rad, moved 1 cm): no joint values
+// The planar pincer (models/pincer_arm/robot.xml), its wrist on the soft stop, asked for a pose
+// that needs the wrist 0.1 rad beyond it (the pose at wrist 2.05 rad, moved 1 cm): no joint values
 // meet it, so the solver's weights decide what is given up. Orientation weighted 0.1 m/rad, the
 // site misses by at most 1 cm and by less than half the miss of a solve that weighs yaw as
 // position (1 m/rad: shoulder and elbow turn for the yaw; measured 2-26 mm against 0.7-9 mm).
@@ -151,9 +151,9 @@ TEST(PincerKinematics, TheSiteFollowsTheDrivesThroughTheirTransmissions) {
   MjcfModel model(d.resolve_path(d.models.kinematics_mjcf), d);
   Kinematics kinematics(model, d);
   MujocoGravity gravity(model);
-  for (const std::array<double, 3> q : {std::array<double, 3>{0.0, 0.0, 0.4},
-                                        std::array<double, 3>{2.0, -3.0, 0.1},
-                                        std::array<double, 3>{-4.0, 4.0, 0.8}}) {
+  for (const std::array<double, 3> q :
+       {std::array<double, 3>{0.0, 0.0, 0.4}, std::array<double, 3>{2.0, -3.0, 0.1},
+        std::array<double, 3>{-4.0, 4.0, 0.8}}) {
     const Pose p = kinematics.ee_pose(q.data());
     EXPECT_NEAR(p.pos_m[0], 0.05 * q[0], 1e-9);
     EXPECT_NEAR(p.pos_m[1], 0.05 * q[1], 1e-9);

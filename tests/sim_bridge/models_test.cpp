@@ -203,9 +203,9 @@ TEST_P(RobotModelTest, HoldsHomeForTenSecondsUnderGravityCompensation) {
   EXPECT_LT(distance(site_position(*model_, *data_, desc_.ee_site), ee_home), kHoldDrift_m);
 }
 
-// The controller's joint PD (docs/design.md §6: tau = kp (q* - q) - kd qd + tau_ff, gravity as tau_ff,
-// torque clamped) with the YAML gains must be stable on this model at the 1 kHz control rate:
-// from 0.1 rad off home on every joint, every joint settles back within 3 s.
+// The controller's joint PD (docs/design.md §6: tau = kp (q* - q) - kd qd + tau_ff, gravity as
+// tau_ff, torque clamped) with the YAML gains must be stable on this model at the 1 kHz control
+// rate: from 0.1 rad off home on every joint, every joint settles back within 3 s.
 TEST_P(RobotModelTest, YamlJointPdGainsSettleEveryJointFromAPerturbedStart) {
   set_home(*model_, *data_, desc_);
   std::vector<double> q_home;
@@ -247,12 +247,12 @@ TEST_P(RobotModelTest, YamlJointPdGainsSettleEveryJointFromAPerturbedStart) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, RobotModelTest,
-                         ::testing::Values(RobotCase{"dhand_sawyer",
-                                                     "config/robots/dhand_sawyer.yaml"},
-                                           RobotCase{"pincer", "config/robots/pincer.yaml"},
-                                           RobotCase{"pincer_arm", "config/robots/pincer_arm.yaml"}),
-                         [](const auto& test_info) { return test_info.param.name; });
+INSTANTIATE_TEST_SUITE_P(
+    Models, RobotModelTest,
+    ::testing::Values(RobotCase{"dhand_sawyer", "config/robots/dhand_sawyer.yaml"},
+                      RobotCase{"pincer", "config/robots/pincer.yaml"},
+                      RobotCase{"pincer_arm", "config/robots/pincer_arm.yaml"}),
+    [](const auto& test_info) { return test_info.param.name; });
 
 // --------------------------------------------------------------------------------------------
 // Scenes (what sim_bridge loads): robot + arena + object + task props.
@@ -443,8 +443,8 @@ INSTANTIATE_TEST_SUITE_P(
 
 // The pincer scene's fence (walls, corner cuts, base collar, drawer rails) and the drawer's frame
 // stop the block but not the pincer, which works in a layer above them; the knob and its post stay
-// solid for both (models/scenes/pincer_arm_drawer.xml: with a solid fence, training lost thousands of
-// steps with a finger pressed on a wall, every action moving nothing). And the block, once
+// solid for both (models/scenes/pincer_arm_drawer.xml: with a solid fence, training lost thousands
+// of steps with a finger pressed on a wall, every action moving nothing). And the block, once
 // placed inside a wall, is pushed out of it by the next step's contact.
 TEST(PincerDrawerScene, TheFenceAndTheDrawerFrameStopTheBlockButNotThePincer) {
   mtrf::test::MujocoHandlerGuard guard;
@@ -521,18 +521,17 @@ TEST(PincerDrawerScene, APuckPressedByTheGripperAtFullTorqueStaysOutOfTheFenceAn
   struct Case {
     const char* what;
     double puck_x, puck_y, site_x, site_y;
-    const char* pushing;   // the drive pushing at full torque
-    int axis;              // the puck coordinate pressed (0 x, 1 y)
-    double face_m;         // the puck's centre against the wall
+    const char* pushing;  // the drive pushing at full torque
+    int axis;             // the puck coordinate pressed (0 x, 1 y)
+    double face_m;        // the puck's centre against the wall
   };
   constexpr double kRatio = 0.05, kPuckR = 0.025;
-  const Case cases[] = {
-      {"palm into the back wall", 0.0, 0.17, 0.0, 0.17 - kPuckR - 0.031, "y_drive", 1,
-       0.2 - kPuckR},
-      {"finger's outside into the right wall", 0.17, 0.0, 0.17 - kPuckR - 0.054, 0.0, "x_drive",
-       0, 0.2 - kPuckR},
-      {"palm into the closed drawer's back wall", 0.125, 0.13, 0.125, 0.13 - kPuckR - 0.031,
-       "y_drive", 1, 0.175 - kPuckR}};
+  const Case cases[] = {{"palm into the back wall", 0.0, 0.17, 0.0, 0.17 - kPuckR - 0.031,
+                         "y_drive", 1, 0.2 - kPuckR},
+                        {"finger's outside into the right wall", 0.17, 0.0, 0.17 - kPuckR - 0.054,
+                         0.0, "x_drive", 0, 0.2 - kPuckR},
+                        {"palm into the closed drawer's back wall", 0.125, 0.13, 0.125,
+                         0.13 - kPuckR - 0.031, "y_drive", 1, 0.175 - kPuckR}};
   for (const Case& c : cases) {
     const DataPtr data(mj_makeData(model.get()));
     mjData& d = *data;

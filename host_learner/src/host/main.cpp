@@ -32,7 +32,9 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int /*signal*/) { g_stop.store(true); }
+extern "C" void on_stop_signal(int /*signal*/) {
+  g_stop.store(true);
+}
 
 std::vector<std::string> split_commas(const std::string& s) {
   std::vector<std::string> out;
@@ -113,7 +115,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   t->add_option("--sac-config", o.sac_config,
                 "SAC hyperparameters YAML (default: the released MTRF values)");
-  t->add_option("--threads", o.threads, "threads of the SAC matrix products")->capture_default_str();
+  t->add_option("--threads", o.threads, "threads of the SAC matrix products")
+      ->capture_default_str();
   std::int64_t reconnect_s = o.reconnect_s.count();
   t->add_option("--reconnect-s", reconnect_s,
                 "how long to wait for a silent or restarted controller before stopping")
@@ -143,8 +146,9 @@ int main(int argc, char** argv) {
   ev->add_option("--trials", eo.trials, "rollouts per task (at most; from its archived states)")
       ->capture_default_str();
   ev->add_option("--config-dir", eo.config_dir, "family YAML folder")->capture_default_str();
-  ev->add_option("--sac-config", eo.sac_config,
-                 "SAC config of the run (default: RUN_DIR/sac_config.yaml, else the released values)");
+  ev->add_option(
+      "--sac-config", eo.sac_config,
+      "SAC config of the run (default: RUN_DIR/sac_config.yaml, else the released values)");
   ev->add_option("--lcm-url", eo.lcm_url, "LCM URL");
   bool eval_in_process = false;
   ev->add_option("--stack", eval_in_process, kStackHelp)
@@ -186,7 +190,8 @@ int main(int argc, char** argv) {
   o.reconnect_s = std::chrono::seconds(reconnect_s);
   o.fault_reset_delay = std::chrono::milliseconds(fault_reset_delay_ms);
   try {
-    if (resume && !std::filesystem::exists(std::filesystem::path(o.run_dir) / "checkpoints" / "LATEST")) {
+    if (resume &&
+        !std::filesystem::exists(std::filesystem::path(o.run_dir) / "checkpoints" / "LATEST")) {
       std::fprintf(stderr, "host_learner: --resume: '%s' has no checkpoint to resume\n",
                    o.run_dir.c_str());
       return 2;

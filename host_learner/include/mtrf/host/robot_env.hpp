@@ -1,6 +1,6 @@
 #pragma once
-// The learning host's view of one robot over LCM (docs/design.md §5): it starts a session, reads each
-// observation_t, answers it with an action_t for that step, and watches controller_status_t.
+// The learning host's view of one robot over LCM (docs/design.md §5): it starts a session, reads
+// each observation_t, answers it with an action_t for that step, and watches controller_status_t.
 // It never assumes the robot is healthy: a step that comes back in HOLD is resumed, a FAULT or a
 // silent controller ends the run with a reason. Signs what it sends when given a key.
 

@@ -34,7 +34,7 @@ struct PhaseRecord {
   double ret = 0;         // sum of the slot's rewards over the phase
   bool success = false;   // the slot's success predicate on the phase's final state
   int steps = 0;
-  bool aborted = false;   // ended early (reset controller)
+  bool aborted = false;  // ended early (reset controller)
 };
 
 // Where the wall time went since the previous summary. Per policy step [ms]: waiting for the
@@ -73,8 +73,8 @@ class RunMetrics {
   int window_;
   std::int64_t target_, start_steps_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::vector<std::deque<bool>> recent_;       // per slot, the last `window` outcomes
-  std::vector<std::int64_t> since_summary_;    // per slot, phases since the last summary
+  std::vector<std::deque<bool>> recent_;     // per slot, the last `window` outcomes
+  std::vector<std::int64_t> since_summary_;  // per slot, phases since the last summary
   std::int64_t last_summary_step_ = 0;
   std::chrono::steady_clock::time_point last_summary_time_ = start_;
 };

@@ -1,7 +1,7 @@
 #pragma once
-// A task family (docs/design.md §1, §9; the MTRF paper's appendices A and D): K tasks learned together
-// without resets, each with its own SAC agent and replay buffer. The family defines, per task:
-// reward, success predicate, action box and enable mask; and for the family: observation
+// A task family (docs/design.md §1, §9; the MTRF paper's appendices A and D): K tasks learned
+// together without resets, each with its own SAC agent and replay buffer. The family defines, per
+// task: reward, success predicate, action box and enable mask; and for the family: observation
 // features, the mapping of a policy output to an action_t, the task graph's declared edges and
 // its selection function. Constants come from a YAML file (host_learner/config/families/).
 //
@@ -133,7 +133,8 @@ class TaskFamily {
                               std::span<float> out) const;
 
  protected:
-  TaskFamily(std::string name, TaskGraph graph) : name_(std::move(name)), graph_(std::move(graph)) {}
+  TaskFamily(std::string name, TaskGraph graph)
+      : name_(std::move(name)), graph_(std::move(graph)) {}
 
  private:
   std::string name_;

@@ -1,6 +1,6 @@
 #pragma once
-// What a task family's rewards, success predicates and task-graph selection read (docs/design.md §9):
-// one row of a `host_learner graph|reward --states FILE.csv` table, or one observation of the
+// What a task family's rewards, success predicates and task-graph selection read (docs/design.md
+// §9): one row of a `host_learner graph|reward --states FILE.csv` table, or one observation of the
 // robot converted to the family's arena frame. Positions are in the arena frame: x, y from the
 // arena centre, z above the table surface [m]. Orientations are XYZ Euler angles [rad].
 #include <array>
@@ -23,7 +23,7 @@ struct TaskState {
                                         // [-1, 1]^A (not in the CSV; empty: none, as at a
                                         // session's first step: features read zeros)
   bool object_valid = true;             // false: the object pose is stale (never learned from)
-  std::string prev_task;                // CSV prev_task: task of the phase that just ended ("": none)
+  std::string prev_task;  // CSV prev_task: task of the phase that just ended ("": none)
 };
 
 }  // namespace mtrf::host

@@ -25,9 +25,9 @@ struct TrainOptions {
   std::string method = "mtrf";
   std::string task;  // --method sac: the task it trains ("": the family's forward task)
   std::string run_dir;
-  std::string config_dir;  // family YAML folder
-  std::string source_dir;  // resolves the family's robot_file
-  std::string sac_config;  // SAC hyperparameters YAML ("": the released MTRF values)
+  std::string config_dir;           // family YAML folder
+  std::string source_dir;           // resolves the family's robot_file
+  std::string sac_config;           // SAC hyperparameters YAML ("": the released MTRF values)
   std::vector<std::string> robots;  // robot ids (""/empty: the family robot's own id)
   std::string lcm_url, key_path;
   bool no_auth = false;

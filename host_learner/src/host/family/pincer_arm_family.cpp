@@ -27,17 +27,18 @@
 //                go into the closed drawer by a way its walls leave open (block_route_m below).
 //                With the straight distance, policies pressed the held block against the
 //                outside of the drawer's side wall, 13 cm from the interior, for thousands of
-//                steps (run J1, docs/experiments/README.md "The arm pincer's tuning rounds", sixth round).
+//                steps (run J1, docs/experiments/README.md "The arm pincer's tuning rounds", sixth
+//                round).
 //   pull_open    -w_reach |hand_xy - handle_xy| + w_open drawer_open + bonus [success];
 //                success: drawer_open > open_success_m.
 // Every task's reward also pays -edge_weight per arm joint for being in the band of
 // edge_band_rad at the edge of its range (action.*_range_rad), linearly from 0 at the band's
 // inner side to the full weight at the edge: policies pushed joints onto their stops, where the
-// action moves nothing, for thousands of steps (runs J1-K2, docs/experiments/README.md "The arm pincer's tuning rounds", sixth
-// round).
-// Selection function (the cycle grasp -> fill_drawer -> pull_open -> grasp): success moves on;
-// failure repeats, except that grasp goes on to fill_drawer when the block is in the drawer, and
-// fill_drawer goes back to grasp when the block is neither held nor in the drawer.
+// action moves nothing, for thousands of steps (runs J1-K2, docs/experiments/README.md "The arm
+// pincer's tuning rounds", sixth round). Selection function (the cycle grasp -> fill_drawer ->
+// pull_open -> grasp): success moves on; failure repeats, except that grasp goes on to fill_drawer
+// when the block is in the drawer, and fill_drawer goes back to grasp when the block is neither
+// held nor in the drawer.
 #include "mtrf/host/family/pincer_arm_family.hpp"
 
 #include <algorithm>
@@ -260,7 +261,8 @@ class PincerArmFamily final : public TaskFamily {
     check_joint_count(obs);
     const ActionBox& box = action_box(task);
     if (a.size() != static_cast<std::size_t>(kActDim)) {
-      throw FamilyError("family 'pincer_arm': action needs 4 values, got " + std::to_string(a.size()));
+      throw FamilyError("family 'pincer_arm': action needs 4 values, got " +
+                        std::to_string(a.size()));
     }
     double u[kActDim];
     scale_to_box(box, a, u);

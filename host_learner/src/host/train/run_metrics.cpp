@@ -16,7 +16,9 @@ std::string number(double v) {
   return o.str();
 }
 
-std::string json_string(const std::string& s) { return "\"" + s + "\""; }
+std::string json_string(const std::string& s) {
+  return "\"" + s + "\"";
+}
 
 }  // namespace
 
@@ -46,8 +48,9 @@ void RunMetrics::phase(const PhaseRecord& p, std::int64_t resets_used) {
   while (static_cast<int>(r.size()) > window_) r.pop_front();
   ++since_summary_[static_cast<std::size_t>(p.slot)];
   std::ostringstream o;
-  o << "{\"type\": \"phase\", \"robot\": " << json_string(p.robot) << ", \"env_step\": " << p.env_step
-    << ", \"phase\": " << p.phase << ", \"task\": " << json_string(names_[static_cast<std::size_t>(p.slot)])
+  o << "{\"type\": \"phase\", \"robot\": " << json_string(p.robot)
+    << ", \"env_step\": " << p.env_step << ", \"phase\": " << p.phase
+    << ", \"task\": " << json_string(names_[static_cast<std::size_t>(p.slot)])
     << ", \"task_id\": " << p.slot << ", \"prev_task\": " << json_string(p.prev_task)
     << ", \"return\": " << number(p.ret) << ", \"success\": " << (p.success ? "true" : "false")
     << ", \"steps\": " << p.steps << ", \"aborted\": " << (p.aborted ? "true" : "false")
@@ -72,17 +75,16 @@ void RunMetrics::summary(const RunState& s, const std::vector<std::int64_t>& buf
   std::int64_t phases = 0;
   for (auto n : since_summary_) phases += n;
   std::ostringstream o;
-  o << "{\"type\": \"summary\", \"env_step\": " << s.env_steps << ", \"elapsed_s\": "
-    << number(std::chrono::duration<double>(now - start_).count())
-    << ", \"steps_per_s\": " << number(rate) << ", \"step_ms\": {\"robot\": "
-    << number(split.robot_ms) << ", \"update\": " << number(split.update_ms)
-    << ", \"other\": " << number(split.other_ms)
+  o << "{\"type\": \"summary\", \"env_step\": " << s.env_steps
+    << ", \"elapsed_s\": " << number(std::chrono::duration<double>(now - start_).count())
+    << ", \"steps_per_s\": " << number(rate)
+    << ", \"step_ms\": {\"robot\": " << number(split.robot_ms)
+    << ", \"update\": " << number(split.update_ms) << ", \"other\": " << number(split.other_ms)
     << "}, \"updates_per_step\": " << number(split.updates_per_step)
     << ", \"checkpoint_ms\": " << number(split.checkpoint_ms)
-    << ", \"eval_s\": " << number(split.eval_s)
-    << ", \"resets_used\": " << s.resets_used
-    << ", \"reconnects\": " << s.reconnects
-    << ", \"learned\": " << s.learned_transitions << ", \"skipped\": " << s.skipped_transitions
+    << ", \"eval_s\": " << number(split.eval_s) << ", \"resets_used\": " << s.resets_used
+    << ", \"reconnects\": " << s.reconnects << ", \"learned\": " << s.learned_transitions
+    << ", \"skipped\": " << s.skipped_transitions
     << ", \"link\": {\"observations_missed\": " << link.observations_missed
     << ", \"observation_duplicates\": " << link.observation_duplicates
     << ", \"actions_not_applied\": " << link.actions_not_applied << ", \"resumes\": " << resumes
@@ -90,11 +92,13 @@ void RunMetrics::summary(const RunState& s, const std::vector<std::int64_t>& buf
   for (std::size_t i = 0; i < names_.size(); ++i) o << (i ? ", " : "") << json_string(names_[i]);
   o << "], \"success_rate\": {";
   for (std::size_t i = 0; i < names_.size(); ++i)
-    o << (i ? ", " : "") << json_string(names_[i]) << ": " << number(success_rate(static_cast<int>(i)));
+    o << (i ? ", " : "") << json_string(names_[i]) << ": "
+      << number(success_rate(static_cast<int>(i)));
   o << "}, \"task_frequency\": {";
   for (std::size_t i = 0; i < names_.size(); ++i) {
     o << (i ? ", " : "") << json_string(names_[i]) << ": "
-      << number(phases > 0 ? static_cast<double>(since_summary_[i]) / static_cast<double>(phases) : 0.0);
+      << number(phases > 0 ? static_cast<double>(since_summary_[i]) / static_cast<double>(phases)
+                           : 0.0);
   }
   o << "}, \"buffer\": {";
   for (std::size_t i = 0; i < names_.size(); ++i)
@@ -122,8 +126,8 @@ void RunMetrics::stopped(std::int64_t env_step, const std::string& reason) {
     if (c == '"' || c == '\\') escaped += '\\';
     escaped += c == '\n' ? ' ' : c;
   }
-  line("{\"type\": \"stopped\", \"env_step\": " + std::to_string(env_step) + ", \"reason\": " +
-       json_string(escaped) + "}");
+  line("{\"type\": \"stopped\", \"env_step\": " + std::to_string(env_step) +
+       ", \"reason\": " + json_string(escaped) + "}");
 }
 
 void RunMetrics::progress(std::int64_t env_step, int current_slot) const {
@@ -136,13 +140,16 @@ void RunMetrics::progress(std::int64_t env_step, int current_slot) const {
     const double r = success_rate(static_cast<int>(i));
     char buf[96];
     std::snprintf(buf, sizeof buf, " %s %s", names_[i].c_str(),
-                  std::isnan(r) ? "-" : std::to_string(static_cast<int>(std::lround(100 * r))).append("%").c_str());
+                  std::isnan(r)
+                      ? "-"
+                      : std::to_string(static_cast<int>(std::lround(100 * r))).append("%").c_str());
     tasks += buf;
   }
-  std::fprintf(stderr, "train: step %lld/%lld  %.1f steps/s  task %s  success (last %d):%s  ETA %s\n",
-               static_cast<long long>(env_step), static_cast<long long>(target_), rate,
-               names_[static_cast<std::size_t>(current_slot)].c_str(), window_, tasks.c_str(),
-               std::isnan(eta) ? "-" : (std::to_string(static_cast<long long>(eta)) + " s").c_str());
+  std::fprintf(
+      stderr, "train: step %lld/%lld  %.1f steps/s  task %s  success (last %d):%s  ETA %s\n",
+      static_cast<long long>(env_step), static_cast<long long>(target_), rate,
+      names_[static_cast<std::size_t>(current_slot)].c_str(), window_, tasks.c_str(),
+      std::isnan(eta) ? "-" : (std::to_string(static_cast<long long>(eta)) + " s").c_str());
 }
 
 }  // namespace mtrf::host

@@ -154,8 +154,9 @@ Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
     for (const std::string& name : names) {
       reset_starts_.push_back(starts.load(name));
       if (reset_starts_.back().empty())
-        throw std::runtime_error("--reset-from-archive " + o_.reset_archive + ": no start state of '" +
-                                 name + "' (" + starts.path(name).string() + ")");
+        throw std::runtime_error("--reset-from-archive " + o_.reset_archive +
+                                 ": no start state of '" + name + "' (" +
+                                 starts.path(name).string() + ")");
     }
   }
   if (o_.eval_every > 0) {
@@ -531,8 +532,9 @@ void Trainer::end_phase(RobotRun& r, bool aborted) {
 void Trainer::reset_to_archived_start(RobotRun& r) {
   const auto& starts = reset_starts_[static_cast<std::size_t>(r.slot)];
   sac::Rng rng(o_.seed * 0xD1B5'4A32'D192'ED03ULL + static_cast<std::uint64_t>(state_.phases));
-  const auto pick = std::min(starts.size() - 1, static_cast<std::size_t>(rng.uniform(0.0f, 1.0f) *
-                                                                         static_cast<float>(starts.size())));
+  const auto pick = std::min(
+      starts.size() - 1,
+      static_cast<std::size_t>(rng.uniform(0.0f, 1.0f) * static_cast<float>(starts.size())));
   const std::int64_t session =
       std::max({msg::utime_now() / 1'000'000, last_session_ + 1, r.env->session_id() + 1});
   last_session_ = session;

@@ -1,6 +1,6 @@
 #pragma once
-// The robot's MJCF as the controller uses it: kinematics only, never physics (docs/design.md §2, §6).
-// One shared, read-only mjModel; each thread uses its own mjData:
+// The robot's MJCF as the controller uses it: kinematics only, never physics (docs/design.md §2,
+// §6). One shared, read-only mjModel; each thread uses its own mjData:
 //   - Kinematics (comms thread): end-effector pose, damped-least-squares arm IK;
 //   - MujocoGravity (RT thread): gravity torques with MuJoCo's recursive Newton-Euler, computed
 //     in mjData's own arena (no heap allocation per call).

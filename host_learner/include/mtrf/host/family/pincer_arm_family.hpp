@@ -1,10 +1,10 @@
 #pragma once
 // The arm pincer-drawer family, `pincer_arm`: a harder variant of the paper's pincer
 // (pincer_family.hpp). A planar 3-link arm with a 2-finger hinged
-// pincer, config/robots/pincer_arm.yaml, and a drawer, models/scenes/pincer_arm_drawer.xml). Three tasks
-// in a cycle, each resetting the next: grasp the block, fill the drawer (the block into the drawer,
-// the drawer closed; once the drawer is open, by pushing it shut with the held block) and pull
-// the drawer open by its knob handle (its back wall drags the block out toward the robot; the
+// pincer, config/robots/pincer_arm.yaml, and a drawer, models/scenes/pincer_arm_drawer.xml). Three
+// tasks in a cycle, each resetting the next: grasp the block, fill the drawer (the block into the
+// drawer, the drawer closed; once the drawer is open, by pushing it shut with the held block) and
+// pull the drawer open by its knob handle (its back wall drags the block out toward the robot; the
 // drawer has an open front and no bottom, so grasp picks the block up again inside the open
 // drawer).
 //
