@@ -10,8 +10,12 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <span>
 #include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 #include "host_fixture.hpp"
 #include "mtrf/host/robot_env.hpp"
@@ -78,6 +82,32 @@ class FamilyStack {
                 << " | drawer " << state_.drawer_open_m << " | q";
       for (double q : obs_.q) std::cout << ' ' << q;
       std::cout << '\n';
+    }
+  }
+
+  // `steps` saturated random actions (each component -1 or +1, drawn every 3 steps from a fixed
+  // seed, the task cycling through the first three): the controller must never fault and every
+  // joint must stay inside its hard range. Prints each joint's closest approach to it.
+  void expect_saturated_random_actions_never_fault(int steps) {
+    std::mt19937 rng(7);
+    std::bernoulli_distribution coin(0.5);
+    std::vector<float> a(static_cast<std::size_t>(family_->act_dim()));
+    try {
+      for (int k = 0; k < steps; ++k) {
+        if (k % 3 == 0) {
+          for (auto& v : a) v = coin(rng) ? 1.0F : -1.0F;
+        }
+        step(k % 3, a);
+      }
+    } catch (const host::RobotError& e) {
+      ADD_FAILURE() << "at step " << steps_ << ": " << e.what();
+    }
+    for (const auto& e : monitor_.events) std::cout << "event: " << e << '\n';
+    EXPECT_EQ(steps_, steps);
+    EXPECT_EQ(monitor_.worst_position_excess_rad, 0.0) << monitor_.worst_joint;
+    for (std::size_t j = 0; j < description_.joints.size(); ++j) {
+      std::cout << "joint " << j << " nearest to its hard range: " << monitor_.nearest_limit_of(j)
+                << " rad\n";
     }
   }
 

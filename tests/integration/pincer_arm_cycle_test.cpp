@@ -24,7 +24,6 @@
 #include <cstdlib>
 #include <functional>
 #include <iostream>
-#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -282,27 +281,7 @@ TEST(PincerSafety, SaturatedRandomActionsNeverFault) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
   PincerStack stack;
   stack.start();
-  std::mt19937 rng(7);
-  std::bernoulli_distribution coin(0.5);
-  const int kSteps = 1500;
-  std::array<float, 4> a{};
-  try {
-    for (int k = 0; k < kSteps; ++k) {
-      if (k % 3 == 0) {
-        for (auto& v : a) v = coin(rng) ? 1.0F : -1.0F;
-      }
-      stack.step(k % 3, a);
-    }
-  } catch (const host::RobotError& e) {
-    ADD_FAILURE() << "at step " << stack.steps() << ": " << e.what();
-  }
-  for (const auto& e : stack.monitor().events) std::cout << "event: " << e << '\n';
-  EXPECT_EQ(stack.steps(), kSteps);
-  EXPECT_EQ(stack.monitor().worst_position_excess_rad, 0.0) << stack.monitor().worst_joint;
-  for (std::size_t j = 0; j < 4; ++j) {
-    std::cout << "joint " << j
-              << " nearest to its hard range: " << stack.monitor().nearest_limit_of(j) << " rad\n";
-  }
+  stack.expect_saturated_random_actions_never_fault(1500);
 }
 
 // The fault of the training run, made on purpose: the pincer closed (target clamped to the soft
