@@ -91,8 +91,9 @@
           <geom class="pincer_gantry" name="pincer_y_block" pos="0 -0.02 0" size="0.03 0.03 0.01"
                 mass="0.05"/>
           <!-- Palm: the bar the fingers slide on, behind the grasp point (its face at y = -0.03),
-               wide enough for the open jaws. -->
-          <geom class="pincer_jaw" name="pincer_palm" pos="0 -0.036 -0.05" size="0.055 0.006 0.03"
+               wide enough for the open jaws, low (z 0.02..0.05): it pushes the puck and passes
+               under the drawer's handle, which hangs above the puck's height. -->
+          <geom class="pincer_jaw" name="pincer_palm" pos="0 -0.036 -0.065" size="0.055 0.006 0.015"
                 mass="0.05"/>
           <!-- End effector: the grasp point, between the fingers at mid-finger, 0.035 m above the
                table (the puck's upper half). -->

@@ -60,15 +60,20 @@
     <geom class="pd_fence" name="wall_front" pos="0 -0.25 0.1" size="0.3 0.05 0.1"/>
     <geom class="pd_fence" name="wall_back" pos="0 0.25 0.1" size="0.3 0.05 0.1"/>
     <!-- The drawer's channel: from the closed drawer's front (y = 0.085) to the back wall,
-         between x = 0.05 and the right wall (0.2). -->
-    <geom class="pd_fence" name="channel_left" pos="0.045 0.1425 0.1" size="0.005 0.0575 0.1"/>
+         between x = 0.055 and the right wall (0.2). Its left wall is flush with the drawer's
+         left side wall: with a ledge there, a puck pushed along the open drawer's side stuck
+         in the corner of ledge and side wall, behind the handle. -->
+    <geom class="pd_fence" name="channel_left" pos="0.06 0.1425 0.1" size="0.005 0.0575 0.1"/>
     <site name="arena_site" type="box" pos="0 0 0.1" size="0.2 0.2 0.1" rgba="0 1 0 0.1" group="4"/>
 
     <!-- Drawer: interior 0.12 (x) x 0.09 (y) m, centred at (0.125, 0.13) when closed; open
          front (toward -y), no bottom: a puck inside it moves with the back wall as the drawer is
-         pulled open and pushes the back wall when it is pushed in. The handle is a post
-         (radius 15 mm, 0.07 m high) ahead of and 2 cm left of the left side wall's front end, on
-         a low arm, clear of the palm of a gripper backing out of the drawer's middle: the jaws close on it from behind (-y) and pull. -->
+         pulled open and pushes the back wall when it is pushed in. The handle is a short post
+         (radius 15 mm, z 0.055..0.085) ahead of and 2 cm left of the left side wall's front end,
+         on an arm at the same height: both hang above the puck (0.05 m high), which passes under
+         them, and above the gripper's palm; only the fingers reach them. The jaws close on the
+         post from behind (-y) and pull. With a post standing on the table a puck beside the
+         drawer could lie where the post blocked every way to it. -->
     <body name="drawer" pos="0.125 0.13 0">
       <!-- A stiff closed stop: the puck pushed in by the gripper presses the drawer onto it. -->
       <joint name="drawer_slide" type="slide" axis="0 -1 0" limited="true" range="0 0.10"
@@ -79,11 +84,11 @@
             size="0.005 0.05 0.04" mass="0.05"/>
       <geom class="pd_drawer_frame" name="drawer_side_right" pos="0.065 0.005 0.04"
             size="0.005 0.05 0.04" mass="0.05"/>
-      <geom class="pd_drawer_frame" name="drawer_handle_arm" pos="-0.0775 -0.055 0.0075"
+      <geom class="pd_drawer_frame" name="drawer_handle_arm" pos="-0.0775 -0.055 0.07"
             size="0.0175 0.01 0.0075" mass="0.005"/>
-      <geom class="pd_drawer" name="drawer_handle" type="cylinder" pos="-0.085 -0.068 0.035"
-            size="0.015 0.035" mass="0.01" rgba="0.3 0.3 0.3 1"/>
-      <site name="drawer_handle_site" pos="-0.085 -0.068 0.035" size="0.006" rgba="1 0 0 0.5"/>
+      <geom class="pd_drawer" name="drawer_handle" type="cylinder" pos="-0.085 -0.068 0.07"
+            size="0.015 0.015" mass="0.01" rgba="0.3 0.3 0.3 1"/>
+      <site name="drawer_handle_site" pos="-0.085 -0.068 0.07" size="0.006" rgba="1 0 0 0.5"/>
       <site name="target_site" pos="0 0 0.025" size="0.01" rgba="0 0 1 0.3"/>
     </body>
 

@@ -109,7 +109,7 @@ TEST_F(PincerFamilyTest, GraspPaysTheApproachFromBehindThePuckNotThroughIt) {
               -10.0 * std::hypot(0.01, 0.05), 1e-12);
 }
 
-// fill_drawer: -2 |g - puck| - 10 route - 10 open + 5 [puck in the closed interior, drawer closed].
+// fill_drawer: -2 |g - puck| - 10 route - 20 open + 5 [puck in the closed interior, drawer closed].
 TEST_F(PincerFamilyTest, FillDrawerWantsThePuckInTheClosedDrawer) {
   const int f = task("fill_drawer");
   // In the lane 5 cm in front of the closed interior's centre, held: route 0.05.
@@ -122,8 +122,14 @@ TEST_F(PincerFamilyTest, FillDrawerWantsThePuckInTheClosedDrawer) {
   EXPECT_NEAR(family_->reward(f, in), -0.1 + 5.0, 1e-12);
   // Inside the drawer while it is 5 cm open: the open drawer costs, no success.
   const TaskState open = at({kCx, kCy - 0.05}, {kCx, kCy - 0.05}, 0.4, 0.05);
-  EXPECT_NEAR(family_->reward(f, open), -0.5 - 0.5, 1e-12);
+  EXPECT_NEAR(family_->reward(f, open), -0.5 - 1.0, 1e-12);
   EXPECT_FALSE(family_->success(f, open));
+  // The held puck at the centre of a drawer 2 cm open, then pushed 1 cm deeper, shutting the
+  // drawer by 1 cm: the push pays (route +0.01, drawer -0.01).
+  const TaskState centred = at({kCx, kCy - 0.02}, {kCx, kCy - 0.02}, 0.4, 0.02);
+  const TaskState deeper = at({kCx, kCy - 0.01}, {kCx, kCy - 0.01}, 0.4, 0.01);
+  EXPECT_NEAR(family_->reward(f, centred), -0.2 - 0.4, 1e-12);
+  EXPECT_NEAR(family_->reward(f, deeper), -0.1 - 0.2, 1e-12);
   // 0.2 m from the grasp point: the reach term.
   EXPECT_NEAR(family_->reward(f, at({kCx, kCy - 0.05}, {kCx, kCy - 0.25}, 0.8, 0.0)), -0.5 - 0.4,
               1e-12);

@@ -137,8 +137,10 @@ TEST(PincerCycle, ScriptedHostCompletesEveryTaskOfTheCycleWithinAPhaseEach) {
                                             {behind_puck(0.06), kOpen, 0, 0.01},
                                             {behind_puck(0.0), kOpen},
                                             {behind_puck(0.0), kClosed, 20}};
-  // Held in the open drawer: push the puck against the back wall and the drawer shut with it.
-  const std::vector<Leg> fill_open = {{fixed({kInterior[0], kInterior[1] + 0.005}), kClosed}};
+  // Held in the open drawer: push the puck against the back wall and the drawer shut with it
+  // (the puck held 5 mm behind the grasp point touches the closed back wall, 0.045 m behind the
+  // interior's centre, at 0.02 m behind it).
+  const std::vector<Leg> fill_open = {{fixed({kInterior[0], kInterior[1] + 0.025}), kClosed}};
 
   struct Phase {
     int task;

@@ -53,7 +53,10 @@ tasks:
     enable: [gantry, jaws]
     reach_weight: 2.0           # grasp point to puck centre
     puck_weight: 10.0           # the puck's route into the closed drawer
-    drawer_weight: 10.0         # per metre the drawer is open
+    # Per metre the drawer is open. Above puck_weight: a puck pushed in from the interior's centre
+    # toward the back wall shuts an open drawer by as much as it leaves the centre, and this pays
+    # for it (with equal weights the two cancel and only the success bonus tells them apart).
+    drawer_weight: 20.0
     # The puck's way in (route_m): the lane in front of and inside the drawer,
     # |x - interior x| <= lane_half_width_m (the interior is 0.12 m wide, the puck 0.05 m), opens
     # at the mouth point mouth_margin_m in front of the drawer's open front.
