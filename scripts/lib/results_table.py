@@ -3,6 +3,9 @@
 
   results_table.py pincer RUN_DIR...   final evaluation per method and task (mean and range over
                                        the seeds), training success over the last phases, resets
+  results_table.py ablation RUN_DIR... the same tables with one row per configuration: the run
+                                       folder's name without its "-sSEED" (scripts/reproduce
+                                       --ablation names them so)
   results_table.py hand RUN_DIR        a hand-arm run: steps, wall time, throughput, success per
                                        task, projected time to the paper's budget on this machine
 
@@ -94,16 +97,25 @@ def spread(values):
     return f"{mean:.2f} [{min(values):.2f}, {max(values):.2f}]"
 
 
-def pincer(runs):
+def configuration_name(run):
+    """The run folder's name without its seed suffix: mtrf_share_data-s2 -> mtrf_share_data."""
+    name = os.path.basename(os.path.normpath(run))
+    stem, _, seed = name.rpartition("-s")
+    return stem if stem and seed.isdigit() else name
+
+
+def pincer(runs, label="method"):
+    """label: "method" groups the runs by their method, "configuration" by configuration_name."""
     by_method = {}
     for run in runs:
         config, lines = read_run(run)
-        by_method.setdefault(config["method"], []).append((config, lines))
+        key = config["method"] if label == "method" else configuration_name(run)
+        by_method.setdefault(key, []).append((config, lines))
     # The cycle's tasks; a baseline's own helpers (reset, perturb) are not part of the claim.
     family_tasks = list(PINCER_CYCLE)
     print("Final evaluation success rate per task: mean [min, max] over seeds (successes/trials "
           "per seed in the last table).\n")
-    print("| method | seeds | env steps per seed | " + " | ".join(family_tasks) +
+    print(f"| {label} | seeds | env steps per seed | " + " | ".join(family_tasks) +
           " | resets used |")
     print("|---|---|---|" + "---|" * len(family_tasks) + "---|")
     for method, items in by_method.items():
@@ -117,7 +129,7 @@ def pincer(runs):
               f" | {resets} |")
     print(f"\nTraining success over each task's last {LAST_PHASES} phases (phases the task graph "
           "chose), mean over seeds:\n")
-    print("| method | " + " | ".join(family_tasks) + " |")
+    print(f"| {label} | " + " | ".join(family_tasks) + " |")
     print("|---|" + "---|" * len(family_tasks))
     for method, items in by_method.items():
         cells = []
@@ -125,24 +137,26 @@ def pincer(runs):
             v = [training_success(lines)[task] for _, lines in items if task in training_success(lines)]
             cells.append(f"{statistics.fmean(v):.2f}" if v else "not practised")
         print(f"| {method} | " + " | ".join(cells) + " |")
-    print(f"\nPer seed, training: phases of the task that ended in success / phases of it, and (in "
-          f"brackets) the best success over {LAST_PHASES} consecutive phases of the task with the "
-          "step it was reached at:\n")
-    print("| method | seed | " + " | ".join(family_tasks) + " |")
+    print(f"\nPer seed, training: phases of the task that ended in success / phases of it, the "
+          f"success over its last {LAST_PHASES} phases, and (in brackets) the best success over "
+          f"{LAST_PHASES} consecutive phases of the task with the step it was reached at:\n")
+    print(f"| {label} | seed | " + " | ".join(family_tasks) + " |")
     print("|---|---|" + "---|" * len(family_tasks))
     for method, items in by_method.items():
         for config, lines in sorted(items, key=lambda x: x[0]["seed"]):
             rec = training_record(lines)
+            last = training_success(lines)
             cells = []
             for t in family_tasks:
                 if t not in rec:
                     cells.append("not practised")
                     continue
                 n, total, best, at = rec[t]
-                cells.append(f"{n}/{total}" + (f" [{best:.2f} at {at}]" if best else ""))
+                cells.append(f"{n}/{total}, {last[t]:.2f}" +
+                             (f" [{best:.2f} at {at}]" if best else ""))
             print(f"| {method} | {config['seed']} | " + " | ".join(cells) + " |")
     print("\nPer seed (final evaluation successes/trials per task):\n")
-    print("| method | seed | " + " | ".join(family_tasks) + " | steps/s |")
+    print(f"| {label} | seed | " + " | ".join(family_tasks) + " | steps/s |")
     print("|---|---|" + "---|" * len(family_tasks) + "---|")
     for method, items in by_method.items():
         for config, lines in sorted(items, key=lambda x: x[0]["seed"]):
@@ -175,10 +189,12 @@ def hand(run):
 
 
 def main():
-    if len(sys.argv) < 3 or sys.argv[1] not in ("pincer", "hand"):
+    if len(sys.argv) < 3 or sys.argv[1] not in ("pincer", "ablation", "hand"):
         sys.exit(__doc__)
     if sys.argv[1] == "pincer":
         pincer(sys.argv[2:])
+    elif sys.argv[1] == "ablation":
+        pincer(sys.argv[2:], label="configuration")
     else:
         hand(sys.argv[2])
 

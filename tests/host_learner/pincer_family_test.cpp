@@ -25,6 +25,8 @@ const std::string kConfigDir = std::string(MTRF_SOURCE_DIR) + "/host_learner/con
 // pincer.yaml drawer.*: the closed interior's centre, its half size, the handle closed.
 constexpr double kCx = 0.125, kCy = 0.13, kHalfY = 0.045;
 constexpr double kHandleX = 0.04, kHandleY = 0.062;
+// pincer.yaml drawer.side_front_corner_closed_xy_m and puck_radius_m.
+constexpr double kSideCornerX = 0.055, kSideCornerY = 0.085, kPuckRadius = 0.025;
 
 class PincerFamilyTest : public ::testing::Test {
  protected:
@@ -135,18 +137,31 @@ TEST_F(PincerFamilyTest, FillDrawerWantsThePuckInTheClosedDrawer) {
               1e-12);
 }
 
-// A puck pressed against the outside of the drawer's left side wall is paid for its way round the
-// drawer's front (back to the mouth's line, to the mouth point 3 cm in front, then in), not for
-// the straight distance through the wall.
+// A puck beside the drawer is paid for its way round the front end of the drawer's left side wall
+// (to the point K where its centre clears the wall's end, one radius left of the wall's outer
+// face, then to the mouth point 3 cm in front of the drawer, then in), not for the straight
+// distance through the wall; against the wall, pressing into it pays (next to) nothing, moving
+// along it toward its end pays fully.
 TEST_F(PincerFamilyTest, FillDrawerPaysThePucksWayRoundTheDrawersFrontNotThroughItsWall) {
   const int f = task("fill_drawer");
   const double mouth_y = kCy - kHalfY - 0.03;  // the drawer closed
-  const TaskState beside = at({kCx - 0.1, kCy}, {kCx - 0.1, kCy}, 0.4, 0.0);
-  const double route = (kCy - mouth_y) + 0.1 + (kCy - mouth_y);
-  EXPECT_NEAR(family_->reward(f, beside), -10.0 * route, 1e-12);
+  const double kx = kSideCornerX - kPuckRadius, ky = kSideCornerY;
+  const auto fill_reward = [&](double x, double y) {
+    return family_->reward(f, at({x, y}, {x, y}, 0.4, 0.0));
+  };
+  const double in = kCy - mouth_y;
+  const double route = std::hypot(kCx - 0.1 - kx, kCy - ky) + std::hypot(kCx - kx, ky - mouth_y) + in;
+  EXPECT_NEAR(fill_reward(kCx - 0.1, kCy), -10.0 * route, 1e-12);
+  // Against the wall (centre at K's x), 4.5 cm behind its end.
+  const double pressed_in = fill_reward(kx, kCy) - fill_reward(kx - 0.001, kCy);
+  const double along = fill_reward(kx, kCy - 0.001) - fill_reward(kx, kCy);
+  EXPECT_LT(pressed_in, 10.0 * 2e-5);
+  EXPECT_NEAR(along, 10.0 * 0.001, 1e-9);
   // Straight in front of the mouth, 10 cm out: to the mouth point and in, a straight line.
   const TaskState front = at({kCx, mouth_y - 0.1}, {kCx, mouth_y - 0.1}, 0.4, 0.0);
-  EXPECT_NEAR(family_->reward(f, front), -10.0 * (0.1 + kCy - mouth_y), 1e-12);
+  EXPECT_NEAR(family_->reward(f, front), -10.0 * (0.1 + in), 1e-12);
+  // In front of the drawer, beside the lane: the straight line to the mouth point.
+  EXPECT_NEAR(fill_reward(kCx - 0.1, mouth_y - 0.01), -10.0 * (std::hypot(0.1, 0.01) + in), 1e-12);
 }
 
 // pull_open: -10 |g - handle| - 1 |opening - wanted| + 50 open + 5 [open > 8 cm].

@@ -35,6 +35,11 @@ drawer:
   closed_xy_m: [0.125, 0.13]          # body `drawer` (mocap body 1) when closed
   interior_half_size_m: [0.06, 0.045]  # interior 0.12 (x) x 0.09 (y)
   handle_closed_xy_m: [0.04, 0.062]    # drawer_handle_site with the drawer closed
+  # The outer front corner of the left side wall (drawer_side_left), drawer closed: a puck beside
+  # the drawer goes round it on its way to the mouth.
+  side_front_corner_closed_xy_m: [0.055, 0.085]
+
+puck_radius_m: 0.025                   # geom puck_geom
 
 tasks:
   grasp:

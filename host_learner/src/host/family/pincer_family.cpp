@@ -18,9 +18,11 @@
 // grasp_opening_max_rad (closed on it: a puck between the jaws stops them at 0.4 rad);
 // fill_drawer: the puck's centre inside the closed drawer's interior and the drawer closed
 // (drawer_open < closed_tolerance_m); pull_open: drawer_open > open_success_m.
-// route(puck): how far the puck still has to go into the closed drawer by a way the drawer's walls
-// leave open (route_m below): a puck beside the drawer first goes round to its mouth. With the
-// straight distance, pressing the puck against the outside of a side wall would pay.
+// route(puck): how far the puck still has to go into the closed drawer by the shortest way the
+// drawer's walls leave open (route_m below): a puck beside the drawer goes round the front end of
+// its left side wall to the mouth first. With the straight distance (or any way whose length
+// falls as the puck nears the drawer's x), pressing the puck against the outside of the side
+// wall paid: reset-free, the fill phases ended with the puck there.
 // Selection (the cycle grasp -> fill_drawer -> pull_open -> grasp): success moves on; failure
 // repeats, except that grasp hands over to fill_drawer when the puck is already in the drawer,
 // and fill_drawer goes back to grasp when the puck is neither held nor in the drawer.
@@ -83,6 +85,10 @@ class PincerFamily final : public TaskFamily {
     interior_half_ = {half[0], half[1]};
     const std::vector<double> handle = config.numbers("drawer.handle_closed_xy_m", 2, -1.0, 1.0);
     handle_closed_ = {handle[0], handle[1]};
+    const std::vector<double> corner =
+        config.numbers("drawer.side_front_corner_closed_xy_m", 2, -1.0, 1.0);
+    side_corner_closed_ = {corner[0], corner[1]};
+    puck_radius_m_ = config.number("puck_radius_m", 0.001, 0.2);
 
     const std::string g = "tasks.grasp.";
     grasp_w_reach_ = config.number(g + "reach_weight", 0.0, 100.0);
@@ -316,11 +322,14 @@ class PincerFamily final : public TaskFamily {
     return std::abs(s.obj_pos_m[0] - interior_closed_[0]) < interior_half_[0] &&
            std::abs(s.obj_pos_m[1] - (interior_closed_[1] - open_m)) < interior_half_[1];
   }
-  // How far the puck still has to go into the closed drawer by a way its walls leave open. The
-  // lane is the strip |x - interior x| <= lane_half_width_m from the mouth point M (the open
-  // front's middle, mouth_margin_m in front of it, where the drawer is now) on: from inside it,
-  // or inside the interior, straight to the closed interior's centre; from beside the drawer,
-  // back along -y to M's line, then to M and in; from in front of it, to M and in.
+  // How far the puck still has to go into the closed drawer by the shortest way its walls leave
+  // open. The lane is the strip |x - interior x| <= lane_half_width_m from the mouth point M (the
+  // open front's middle, mouth_margin_m in front of it, where the drawer is now) on: from inside
+  // it, or inside the interior, straight to the closed interior's centre; from beside the drawer
+  // (left of the lane and behind the front end of the left side wall), to the point K where the
+  // puck's centre clears that end (one puck radius left of the wall's outer face), then to M and
+  // in; from in front of it, to M and in. Beside the drawer, the way to K shortens only as the
+  // puck moves toward the wall's end: against the wall, only moving along it pays.
   double route_m(const TaskState& s) const {
     const Xy puck = puck_xy(s);
     const Xy mouth = {interior_closed_[0],
@@ -329,16 +338,21 @@ class PincerFamily final : public TaskFamily {
         (std::abs(puck[0] - mouth[0]) <= fill_lane_half_width_m_ && puck[1] >= mouth[1])) {
       return distance(puck, interior_closed_);
     }
-    const double back_to_mouth_line = std::max(0.0, puck[1] - mouth[1]);
-    const double to_mouth = std::hypot(puck[0] - mouth[0], std::min(puck[1], mouth[1]) - mouth[1]);
-    return back_to_mouth_line + to_mouth + distance(mouth, interior_closed_);
+    const double in_from_mouth = distance(mouth, interior_closed_);
+    const Xy corner = {side_corner_closed_[0] - puck_radius_m_,
+                       side_corner_closed_[1] - s.drawer_open_m};
+    if (puck[0] < mouth[0] - fill_lane_half_width_m_ && puck[1] > corner[1]) {
+      return distance(puck, corner) + distance(corner, mouth) + in_from_mouth;
+    }
+    return distance(puck, mouth) + in_from_mouth;
   }
 
   std::string robot_file_, scene_file_, constants_json_;
   double drive_m_per_rad_ = 0.05, max_step_m_ = 0, max_opening_step_rad_ = 0, scale_per_m_ = 1;
   std::array<std::array<double, 2>, 2> reach_m_{};
   std::array<double, 2> opening_range_rad_{};
-  Xy interior_closed_{}, interior_half_{}, handle_closed_{};
+  Xy interior_closed_{}, interior_half_{}, handle_closed_{}, side_corner_closed_{};
+  double puck_radius_m_ = 0;
   double grasp_w_reach_ = 0, grasp_w_jaws_ = 0, grasp_near_m_ = 0, grasp_radius_m_ = 0;
   double grasp_approach_back_m_ = 0, grasp_approach_lane_m_ = 0;
   double grasp_opening_max_rad_ = 0, grasp_bonus_ = 0;
