@@ -83,7 +83,7 @@ joints:
     action_group: gantry
     bus: pincer
     node_id: 2
-    home_rad: -3.0  # the grasp point 0.15 m toward the arena's front
+    home_rad: -3.6  # the grasp point at y = -0.18 m: the fingertips at the front wall's face
     limits:
       position_min_rad: -4.2
       position_max_rad: 4.2

@@ -1,6 +1,6 @@
 <!--
   Pincer + drawer scene (the MTRF paper's 2D pincer domain, appendix B): the gantry pincer
-  (models/pincer/robot.xml) over a walled square arena, a free puck and a drawer that slides
+  (models/pincer/robot.xml) over a walled arena, a free puck and a drawer that slides
   along y at the arena's back right.
   Names the task code reads (docs/models.md):
     body object (free joint object_joint): the puck; site object_site (puck centre);
@@ -12,9 +12,10 @@
   describe its pincer's contacts). So the jaws can take a puck that lies against a wall, and
   nothing holds the gripper but the puck and the drawer's handle post. The fence, and the drawer's
   back wall, are 0.2 m high: a puck thrown up does not leave the arena or land behind the drawer.
-  Where the puck can be: |x|, |y| <= 0.175 (its centre, against a wall) or inside the drawer;
-  the gripper's grasp point reaches |x|, |y| <= 0.205, so every place is graspable from behind
-  (the jaws point along +y). Nothing can get behind the drawer: its channel's only opening is
+  Where the puck can be: |x| <= 0.175, -0.125 <= y <= 0.175 (its centre, against a wall) or
+  inside the drawer; the gripper's grasp point reaches |x|, |y| <= 0.205, so every place is
+  graspable from behind (the jaws point along +y: coming up to the puck their tips are 0.055 m
+  behind its centre, at most y = -0.18). Nothing can get behind the drawer: its channel's only opening is
   the drawer itself.
   Contact bits (conaffinity 0 for everything static or carried by a joint; the drawer never
   touches its channel: the slide joint carries it):
@@ -54,17 +55,21 @@
     <light name="top_light" pos="0 0 2.0" dir="0 0 -1" directional="true" diffuse="0.7 0.7 0.7"/>
     <geom class="pd_static" name="table" pos="0 0 -0.025" size="0.35 0.35 0.025" friction="0.4 0.005 0.0001"
           rgba="0.75 0.7 0.6 1"/>
-    <!-- Walls 0.1 m thick and 0.2 m high, inner faces at |x| = 0.2 and |y| = 0.2. -->
+    <!-- Walls 0.1 m thick and 0.2 m high, inner faces at |x| = 0.2, y = 0.2 and y = -0.15. The
+         front wall stands 5 cm nearer than the reach: the jaws take a puck from behind (-y), their
+         tips 5.5 cm behind its centre as they come up to it, and the grasp point reaches
+         y = -0.205. A puck against a front wall at y = -0.2 (centre at -0.175) could not be
+         taken at all. -->
     <geom class="pd_fence" name="wall_left" pos="-0.25 0 0.1" size="0.05 0.3 0.1"/>
     <geom class="pd_fence" name="wall_right" pos="0.25 0 0.1" size="0.05 0.3 0.1"/>
-    <geom class="pd_fence" name="wall_front" pos="0 -0.25 0.1" size="0.3 0.05 0.1"/>
+    <geom class="pd_fence" name="wall_front" pos="0 -0.2 0.1" size="0.3 0.05 0.1"/>
     <geom class="pd_fence" name="wall_back" pos="0 0.25 0.1" size="0.3 0.05 0.1"/>
     <!-- The drawer's channel: from the closed drawer's front (y = 0.085) to the back wall,
          between x = 0.055 and the right wall (0.2). Its left wall is flush with the drawer's
          left side wall: with a ledge there, a puck pushed along the open drawer's side stuck
          in the corner of ledge and side wall, behind the handle. -->
     <geom class="pd_fence" name="channel_left" pos="0.06 0.1425 0.1" size="0.005 0.0575 0.1"/>
-    <site name="arena_site" type="box" pos="0 0 0.1" size="0.2 0.2 0.1" rgba="0 1 0 0.1" group="4"/>
+    <site name="arena_site" type="box" pos="0 0.025 0.1" size="0.2 0.175 0.1" rgba="0 1 0 0.1" group="4"/>
 
     <!-- Drawer: interior 0.12 (x) x 0.09 (y) m, centred at (0.125, 0.13) when closed; open
          front (toward -y), no bottom: a puck inside it moves with the back wall as the drawer is
