@@ -47,8 +47,9 @@ mtrf_add_process_test(eval_tests eval_test.cpp
 target_link_libraries(eval_tests PRIVATE mtrf::host mtrf::sac mtrf::robot_description yaml-cpp
                                          mujoco::mujoco)
 
-# The paper's 2D pincer, its three gates: a scripted host completes the cycle within a phase per
-# task; a random action's step happens within its own policy step; saturated actions never fault.
+# The paper's 2D pincer, its gates: a scripted host completes the cycle within a phase per task and
+# takes the puck again from every wall and corner; a random action's step happens within its own
+# policy step; saturated actions never fault.
 mtrf_add_process_test(pincer_cycle_tests pincer_cycle_test.cpp
   PincerGates.ScriptedCycleStepWithinAPolicyStepSaturatedActionsSafe integration 300)
 target_link_libraries(pincer_cycle_tests PRIVATE mtrf::host mtrf::robot_description)

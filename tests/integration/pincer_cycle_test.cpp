@@ -12,6 +12,8 @@
 // - a random action's step moves the grasp point as commanded within its own policy step: the
 //   measured displacement correlates >= 0.8 with the commanded step on each axis, and the
 //   regression slope (displacement per commanded metre) is within [0.9, 1.05];
+// - a puck left against any wall, in any corner or beside the drawer is taken again from behind
+//   within one grasp phase;
 // - saturated random actions (each component -1 or +1, held for 3 steps) never fault the
 //   controller and keep every joint inside its hard range.
 
@@ -163,6 +165,79 @@ TEST(PincerCycle, ScriptedHostCompletesEveryTaskOfTheCycleWithinAPhaseEach) {
     FAIL() << "at step " << stack.steps() << ": " << e.what();
   }
   for (const auto& e : stack.monitor().events) std::cout << "event: " << e << '\n';
+  EXPECT_EQ(stack.monitor().worst_position_excess_rad, 0.0) << stack.monitor().worst_joint;
+  EXPECT_EQ(stack.monitor().worst_torque_excess_Nm, 0.0) << stack.monitor().worst_joint;
+}
+
+// Reset-free, the puck ends wherever the tasks leave it. A scripted host takes it, carries it
+// against each wall and into each corner of the arena, and beside the drawer (pressing it 5 mm
+// past where the wall stops it), lets go, backs off, and takes it again from behind, within one
+// grasp phase each time: no resting place of the puck is out of the jaws' reach.
+TEST(PincerCycle, APuckLeftAgainstAnyWallOrInAnyCornerIsTakenAgainFromBehind) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+  PincerStack stack;
+  stack.start();
+  const int grasp = stack.family().task_index("grasp");
+  // Centres of the puck against the walls (models/scenes/pincer_drawer.xml: inner faces at
+  // |x| = 0.2, y = 0.2 and y = -0.15; the drawer's left side wall's outer face at x = 0.055;
+  // puck radius 0.025), each 5 mm past the wall: the carry presses it on.
+  struct Spot {
+    Xy at;
+    const char* what;
+  };
+  // In an order whose carries (straight lines) pass clear of the drawer.
+  const Spot spots[] = {{{0.0, -0.13}, "the front wall"},
+                        {{0.18, -0.13}, "the front right corner"},
+                        {{0.18, 0.0}, "the right wall"},
+                        {{-0.18, -0.13}, "the front left corner"},
+                        {{-0.18, 0.0}, "the left wall"},
+                        {{-0.18, 0.18}, "the back left corner"},
+                        {{-0.06, 0.18}, "the back wall"},
+                        {{0.035, 0.15}, "the drawer's left side wall"}};
+  // Take the puck from behind (the grasp of the cycle above, started farther back so that a
+  // gripper ahead of or beside the puck goes round it: first level with the point 6 cm behind
+  // it, then to that point).
+  const std::vector<Leg> take = {{[](const host::TaskState& s) {
+                                    return Xy{s.hand_pos_m[0], s.obj_pos_m[1] - 0.06};
+                                  },
+                                  kOpen, 0, 0.01},
+                                 {behind_puck(0.06), kOpen, 0, 0.01},
+                                 {behind_puck(0.0), kOpen},
+                                 {behind_puck(0.0), kClosed, 20}};
+  try {
+    ASSERT_LE(run_phase(stack, grasp, take), kPhaseSteps) << "the first grasp";
+    for (const Spot& spot : spots) {
+      // Carry it there (held), let go, back straight off 6 cm, then go 12 cm aside (toward the
+      // arena's middle) and up level with it: the grasp below starts beside the puck, as after
+      // a push, not with the puck already between the open jaws.
+      const auto aside_x = [](const host::TaskState& s) {
+        return s.obj_pos_m[0] > 0.0 ? s.obj_pos_m[0] - 0.12 : s.obj_pos_m[0] + 0.12;
+      };
+      const std::vector<Leg> leave = {
+          {fixed(spot.at), kClosed, 40},
+          {fixed(spot.at), kOpen, 4},
+          {[](const host::TaskState& s) { return Xy{s.obj_pos_m[0], s.obj_pos_m[1] - 0.06}; },
+           kOpen, 15},
+          {[&](const host::TaskState& s) { return Xy{aside_x(s), s.obj_pos_m[1] - 0.06}; }, kOpen,
+           15},
+          {[&](const host::TaskState& s) { return Xy{aside_x(s), s.obj_pos_m[1]}; }, kOpen, 15}};
+      for (const Leg& l : leave) {
+        for (int k = 0; k < l.hold_steps; ++k) {
+          stack.step(grasp, stack.toward(l.goal(stack.state()), l.opening_rad));
+        }
+      }
+      const Xy puck = {stack.state().obj_pos_m[0], stack.state().obj_pos_m[1]};
+      EXPECT_FALSE(stack.family().success(grasp, stack.state())) << spot.what << ": let go";
+      EXPECT_LT(std::hypot(puck[0] - spot.at[0], puck[1] - spot.at[1]), 0.02)
+          << spot.what << ": the puck was left at (" << puck[0] << ", " << puck[1] << ")";
+      const int used = run_phase(stack, grasp, take);
+      std::cout << spot.what << ": the puck left at (" << puck[0] << ", " << puck[1]
+                << "), taken again after " << used << " policy steps\n";
+      EXPECT_LE(used, kPhaseSteps) << spot.what << ": not taken again within one phase";
+    }
+  } catch (const host::RobotError& e) {
+    FAIL() << "at step " << stack.steps() << ": " << e.what();
+  }
   EXPECT_EQ(stack.monitor().worst_position_excess_rad, 0.0) << stack.monitor().worst_joint;
   EXPECT_EQ(stack.monitor().worst_torque_excess_Nm, 0.0) << stack.monitor().worst_joint;
 }
