@@ -42,10 +42,10 @@ watchdogs:
   motor_timeout_ms: 25
 
 # The site moves in a plane 0.035 m above the table; the box holds every place it can reach
-# (|x|, |y| <= 0.21 m at the drives' hard limits).
+# (x -0.21 .. 0.26 m, |y| <= 0.21 m at the drives' hard limits).
 workspace:
   min_m: [-0.25, -0.25, 0.00]
-  max_m: [0.25, 0.25, 0.10]
+  max_m: [0.30, 0.25, 0.10]
 
 models:
   robot_mjcf: models/pincer/robot.xml
@@ -60,9 +60,10 @@ joints:
     node_id: 1
     home_rad: 0.0
     limits:
-      # +-4.2 rad = +-0.21 m of the x carriage; the soft range (+-4.1 rad) is +-0.205 m.
+      # -4.2 .. 5.2 rad = -0.21 .. 0.26 m of the x carriage; the soft range (-4.1 .. 5.1 rad) is
+      # -0.205 .. 0.255 m: the arena's right wall is at 0.2, the drawer's handle beyond it at 0.245.
       position_min_rad: -4.2
-      position_max_rad: 4.2
+      position_max_rad: 5.2
       soft_margin_rad: 0.1
       # 0.4 m/s; also the fastest a finger pushed by an object the gantry drives it into can
       # backdrive the jaws' motor (8 rad/s; see the jaws' velocity).

@@ -71,7 +71,7 @@
            stage: the belts and the jaws' cable carry their motion to the carriages. Their bodies
            come first, so the YAML joints lead qpos and qvel in YAML order. -->
       <body name="pincer_x_pulley" pos="-0.3 -0.3 0.12">
-        <joint class="pincer_drive" name="x_drive" range="-4.2 4.2"/>
+        <joint class="pincer_drive" name="x_drive" range="-4.2 5.2"/>
         <geom class="pincer_drive" name="pincer_x_pulley_geom"/>
       </body>
       <body name="pincer_y_pulley" pos="-0.25 -0.3 0.12">
@@ -84,7 +84,7 @@
         <geom class="pincer_drive" name="pincer_jaw_pulley_geom" size="0.01 0.005" mass="0.02"/>
       </body>
       <body name="pincer_x_carriage" pos="0 0 0.12">
-        <joint class="pincer_gantry" name="x_axis" axis="1 0 0" range="-0.21 0.21"/>
+        <joint class="pincer_gantry" name="x_axis" axis="1 0 0" range="-0.21 0.26"/>
         <geom class="pincer_gantry" name="pincer_x_beam" pos="0 0 0" size="0.015 0.3 0.01" mass="0.15"/>
         <body name="pincer_y_carriage" pos="0 0 -0.02">
           <joint class="pincer_gantry" name="y_axis" axis="0 1 0" range="-0.21 0.21"/>

@@ -74,11 +74,14 @@
     <!-- Drawer: interior 0.12 (x) x 0.09 (y) m, centred at (0.125, 0.13) when closed; open
          front (toward -y), no bottom: a puck inside it moves with the back wall as the drawer is
          pulled open and pushes the back wall when it is pushed in. The handle is a short post
-         (radius 15 mm, z 0.055..0.085) ahead of and 2 cm left of the left side wall's front end,
-         on an arm at the same height: both hang above the puck (0.05 m high), which passes under
-         them, and above the gripper's palm; only the fingers reach them. The jaws close on the
-         post from behind (-y) and pull. With a post standing on the table a puck beside the
-         drawer could lie where the post blocked every way to it. -->
+         (radius 15 mm, z 0.055..0.085) beyond the arena's right wall, at x = 0.245 and 2.3 cm
+         ahead of the drawer's front, on an arm from the right side wall's front end at the same
+         height: both hang above the puck (0.05 m high) and the gripper's palm; only the fingers
+         reach them. The jaws close on the post from behind (-y) and pull. Nowhere the puck can
+         be do the jaws around it, even wide open, reach the post (the puck's centre stays at
+         x <= 0.175: the open jaws' outer faces at 0.228, the post from 0.23). A post where the
+         puck can go ended between the jaws of a gripper carrying the puck to the mouth, and
+         blocked it; standing on the table, it blocked every way to a puck beside the drawer. -->
     <body name="drawer" pos="0.125 0.13 0">
       <!-- A stiff closed stop: the puck pushed in by the gripper presses the drawer onto it. -->
       <joint name="drawer_slide" type="slide" axis="0 -1 0" limited="true" range="0 0.10"
@@ -89,11 +92,11 @@
             size="0.005 0.05 0.04" mass="0.05"/>
       <geom class="pd_drawer_frame" name="drawer_side_right" pos="0.065 0.005 0.04"
             size="0.005 0.05 0.04" mass="0.05"/>
-      <geom class="pd_drawer_frame" name="drawer_handle_arm" pos="-0.0775 -0.055 0.07"
-            size="0.0175 0.01 0.0075" mass="0.005"/>
-      <geom class="pd_drawer" name="drawer_handle" type="cylinder" pos="-0.085 -0.068 0.07"
+      <geom class="pd_drawer_frame" name="drawer_handle_arm" pos="0.095 -0.055 0.07"
+            size="0.025 0.01 0.0075" mass="0.005"/>
+      <geom class="pd_drawer" name="drawer_handle" type="cylinder" pos="0.12 -0.068 0.07"
             size="0.015 0.015" mass="0.01" rgba="0.3 0.3 0.3 1"/>
-      <site name="drawer_handle_site" pos="-0.085 -0.068 0.07" size="0.006" rgba="1 0 0 0.5"/>
+      <site name="drawer_handle_site" pos="0.12 -0.068 0.07" size="0.006" rgba="1 0 0 0.5"/>
       <site name="target_site" pos="0 0 0.025" size="0.01" rgba="0 0 1 0.3"/>
     </body>
 

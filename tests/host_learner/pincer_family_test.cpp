@@ -24,7 +24,7 @@ using ::testing::HasSubstr;
 const std::string kConfigDir = std::string(MTRF_SOURCE_DIR) + "/host_learner/config/families";
 // pincer.yaml drawer.*: the closed interior's centre, its half size, the handle closed.
 constexpr double kCx = 0.125, kCy = 0.13, kHalfY = 0.045;
-constexpr double kHandleX = 0.04, kHandleY = 0.062;
+constexpr double kHandleX = 0.245, kHandleY = 0.062;
 // pincer.yaml drawer.side_front_corner_closed_xy_m and puck_radius_m.
 constexpr double kSideCornerX = 0.055, kSideCornerY = 0.085, kPuckRadius = 0.025;
 
@@ -101,14 +101,25 @@ TEST_F(PincerFamilyTest, GraspPaysReachingArrivingOpenAndClosingOnThePuck) {
 // behind it (the jaws open toward +y); from behind it, within 1.5 cm of its x, straight.
 TEST_F(PincerFamilyTest, GraspPaysTheApproachFromBehindThePuckNotThroughIt) {
   const int g = task("grasp");
-  // 10 cm ahead of the puck, open: to 5 cm behind it (0.15) and in (0.05).
-  EXPECT_NEAR(family_->reward(g, at({0.0, 0.0}, {0.0, 0.1}, 0.8, 0.0)), -2.0, 1e-12);
-  // 10 cm beside it: to the point behind it, then in.
-  EXPECT_NEAR(family_->reward(g, at({0.0, 0.0}, {0.1, 0.0}, 0.8, 0.0)),
-              -10.0 * (std::hypot(0.1, 0.05) + 0.05), 1e-12);
+  // pincer.yaml tasks.grasp.approach_*: B = 6.5 cm behind the puck, passed 9 cm beside it and
+  // 7 cm ahead of it.
+  const double back = 0.065, side = 0.09, ahead = 0.07;
+  const auto grasp_reward = [&](double x, double y) {
+    return family_->reward(g, at({0.0, 0.0}, {x, y}, 0.8, 0.0));
+  };
+  // 10 cm ahead of the puck, open: over to the top corner, down the side to the bottom corner,
+  // across to B and in.
+  EXPECT_NEAR(grasp_reward(0.0, 0.1),
+              -10.0 * (std::hypot(side, 0.1 - ahead) + (ahead + back) + side + back), 1e-12);
+  // 10 cm beside it: to the bottom corner on that side, then to B and in.
+  EXPECT_NEAR(grasp_reward(0.1, 0.0), -10.0 * (std::hypot(0.1 - side, back) + side + back), 1e-12);
+  // Below the box, 10 cm aside: straight to B, then in.
+  EXPECT_NEAR(grasp_reward(0.1, -0.1), -10.0 * (std::hypot(0.1, 0.1 - back) + back), 1e-12);
   // 5 cm behind it, 1 cm off its x: straight in.
-  EXPECT_NEAR(family_->reward(g, at({0.0, 0.0}, {0.01, -0.05}, 0.8, 0.0)),
-              -10.0 * std::hypot(0.01, 0.05), 1e-12);
+  EXPECT_NEAR(grasp_reward(0.01, -0.05), -10.0 * std::hypot(0.01, 0.05), 1e-12);
+  // Just ahead of it (the palm about to touch it): moving aside pays, moving toward it does not.
+  EXPECT_GT(grasp_reward(0.01, 0.066), grasp_reward(0.0, 0.066));
+  EXPECT_LE(grasp_reward(0.0, 0.05), grasp_reward(0.0, 0.066));
 }
 
 // fill_drawer: -2 |g - puck| - 10 route - 20 open + 5 [puck in the closed interior, drawer closed].
@@ -234,9 +245,9 @@ TEST_F(PincerFamilyTest, ActionStepsTheGraspPointAndSetsTheOpening) {
 
 TEST_F(PincerFamilyTest, DriveTargetsStayInsideTheReach) {
   observation_t obs = observation();
-  obs.q = {3.95, -3.95, 0.4};  // 0.1975, -0.1975 m
+  obs.q = {4.95, -3.95, 0.4};  // 0.2475, -0.1975 m
   const action_t r = family_->action(task("pull_open"), obs, std::vector<float>{1.0F, -1.0F, 0}, 0);
-  EXPECT_NEAR(r.hand_q_target[0], 0.2 / 0.05, 1e-9);
+  EXPECT_NEAR(r.hand_q_target[0], 0.25 / 0.05, 1e-9);
   EXPECT_NEAR(r.hand_q_target[1], -0.2 / 0.05, 1e-9);
 }
 

@@ -37,10 +37,11 @@ using Xy = std::array<double, 2>;
 constexpr int kPhaseSteps = 100;  // config/robots/pincer.yaml rates.task_phase_steps
 // host_learner/config/families/pincer.yaml: the step per policy step and the opening's range.
 constexpr double kStep_m = 0.015, kOpeningMax_rad = 0.8;
+constexpr double kReach[2][2] = {{-0.2, 0.25}, {-0.2, 0.2}};  // reach_x_m, reach_y_m
 constexpr double kOpen = 0.8, kClosed = 0.0;
 // The drawer (pincer.yaml drawer.*): the closed interior's centre and the handle post, closed.
 constexpr Xy kInterior = {0.125, 0.13};
-constexpr Xy kHandle = {0.04, 0.062};
+constexpr Xy kHandle = {0.245, 0.062};
 
 float unit(double v) {
   return static_cast<float>(std::clamp(v, -1.0, 1.0));
@@ -270,7 +271,7 @@ TEST(PincerMotion, ARandomActionsStepHappensWithinItsOwnPolicyStep) {
       stack.step(k % 3, a);
       for (std::size_t i = 0; i < 2; ++i) {
         // The commanded step as the family clamps it into the reach (pincer.yaml reach_*_m).
-        const double target = std::clamp(from[i] + kStep_m * a[i], -0.2, 0.2);
+        const double target = std::clamp(from[i] + kStep_m * a[i], kReach[i][0], kReach[i][1]);
         commanded[i].push_back(target - from[i]);
         moved[i].push_back(stack.grasp()[i] - from[i]);
       }

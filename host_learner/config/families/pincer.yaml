@@ -15,9 +15,9 @@ drive:
 action:
   # Per policy step the grasp point moves at most this far along each axis from where it is
   # (0.3 rad of a drive: done within the 100 ms step, config/robots/pincer.yaml), inside the
-  # reach ranges (the drives' soft ranges are +-0.205 m).
+  # reach ranges (the drives' soft ranges: x -0.205 .. 0.255 m, y +-0.205 m).
   max_step_m: 0.015
-  reach_x_m: [-0.2, 0.2]
+  reach_x_m: [-0.2, 0.25]   # to 0.25: the drawer's handle is at x = 0.245
   reach_y_m: [-0.2, 0.2]
   # The jaws' opening is absolute: action -1 closed .. +1 open over this range (the joint's
   # range), at most max_opening_step_rad from the measured opening per step (the jaws freed from
@@ -34,7 +34,7 @@ observation:
 drawer:
   closed_xy_m: [0.125, 0.13]          # body `drawer` (mocap body 1) when closed
   interior_half_size_m: [0.06, 0.045]  # interior 0.12 (x) x 0.09 (y)
-  handle_closed_xy_m: [0.04, 0.062]    # drawer_handle_site with the drawer closed
+  handle_closed_xy_m: [0.245, 0.062]   # drawer_handle_site with the drawer closed
   # The outer front corner of the left side wall (drawer_side_left), drawer closed: a puck beside
   # the drawer goes round it on its way to the mouth.
   side_front_corner_closed_xy_m: [0.055, 0.085]
@@ -48,9 +48,14 @@ tasks:
     jaws_weight: 1.0            # per radian from the wanted opening (closed when near, else open)
     near_m: 0.02                # "near": the puck between the jaws
     # The approach (pincer_family.cpp): straight in from behind the puck (within approach_lane_m
-    # of its x, not ahead of it), from elsewhere by the point approach_back_m behind it.
-    approach_back_m: 0.05
+    # of its x, not ahead of it), from elsewhere by the point approach_back_m behind it (the
+    # fingertips, 0.03 m ahead of the grasp point, then clear the puck's back), going round the
+    # puck approach_side_m beside it (the palm's half width 0.055 + the puck's radius + 1 cm) and
+    # approach_ahead_m ahead of it (the palm's back 0.042 m behind the grasp point + the radius).
+    approach_back_m: 0.065
     approach_lane_m: 0.015
+    approach_side_m: 0.09
+    approach_ahead_m: 0.07
     grasp_radius_m: 0.015       # success: puck centre within this of the grasp point ...
     grasp_opening_max_rad: 0.55 # ... and the jaws closed on it (they stop on the puck at 0.4)
     success_bonus: 5.0

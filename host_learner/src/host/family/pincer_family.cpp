@@ -10,10 +10,14 @@
 // with g the grasp point (xy), wanted(d) = the closed end of the opening range within near_m of
 // the object, the open end farther away (arrive open, close on it), distances in metres and the
 // opening in radians. approach(g, puck): the way the grasp point still has to go to take the
-// puck between the jaws, which open toward +y: from behind the puck (g within approach_lane_m of
-// its x and not ahead of it) straight to it; from anywhere else to the point approach_back_m
-// behind it first, then in. With the straight distance, a gripper coming from ahead of the puck
-// was paid for pushing it with the palm: reset-free, the pucks ended against the walls.
+// puck between the jaws, which open toward +y, going round the puck (approach_m below): from
+// behind the puck (g within approach_lane_m of its x and not ahead of it) straight to it; from
+// anywhere else to the point B approach_back_m behind it first, then in, passing the puck at
+// approach_side_m beside it (the palm's half width and the puck's radius) and approach_ahead_m
+// ahead of it (where the palm clears it). With the straight distance, a gripper coming from
+// ahead of the puck was paid for pushing it with the palm: reset-free, the pucks ended against
+// the walls; with the way to B alone, a gripper ahead of a puck against the front wall was paid
+// most for staying just short of touching it.
 // Success: grasp: the puck's centre within grasp_radius_m of g and the opening below
 // grasp_opening_max_rad (closed on it: a puck between the jaws stops them at 0.4 rad);
 // fill_drawer: the puck's centre inside the closed drawer's interior and the drawer closed
@@ -30,6 +34,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "mtrf/host/family/family_config.hpp"
 #include "mtrf/host/family/hand_arm_family.hpp"
@@ -96,6 +101,8 @@ class PincerFamily final : public TaskFamily {
     grasp_near_m_ = config.number(g + "near_m", 0.0, 0.2);
     grasp_approach_back_m_ = config.number(g + "approach_back_m", 0.0, 0.2);
     grasp_approach_lane_m_ = config.number(g + "approach_lane_m", 0.0, 0.1);
+    grasp_approach_side_m_ = config.number(g + "approach_side_m", grasp_approach_lane_m_, 0.2);
+    grasp_approach_ahead_m_ = config.number(g + "approach_ahead_m", 0.0, 0.2);
     grasp_radius_m_ = config.number(g + "grasp_radius_m", 0.0, 0.2);
     grasp_opening_max_rad_ = config.number(g + "grasp_opening_max_rad", 0.0, 2.0);
     grasp_bonus_ = config.number(g + "success_bonus", 0.0, 1000.0);
@@ -296,13 +303,35 @@ class PincerFamily final : public TaskFamily {
   double wanted(double d, double near_m) const {
     return d <= near_m ? opening_range_rad_[0] : opening_range_rad_[1];
   }
-  // The grasp point's way to the puck (the file's header): straight from behind it, else by the
-  // point approach_back_m behind it.
+  // The grasp point's way to the puck (the file's header). The region where the gripper would
+  // touch the puck is taken as the box |x - puck x| < side, puck y - back < y < puck y + ahead,
+  // open only by the lane from behind; the way round it goes by its corners: from below the box
+  // straight to B; from beside it by its bottom corner C on that side; from above it, or inside
+  // it ahead of the puck's centre, by the top corner on the nearer side, then down to C (moving
+  // toward the puck from ahead is pushing it with the palm, and does not pay); from inside it
+  // behind the puck's centre out by the nearer bottom corner.
+  // Corners outside the reach (a puck against a side wall) are not used.
   double approach_m(Xy g, Xy puck) const {
-    if (std::abs(g[0] - puck[0]) <= grasp_approach_lane_m_ && g[1] <= puck[1])
-      return distance(g, puck);
-    const Xy behind = {puck[0], puck[1] - grasp_approach_back_m_};
-    return distance(g, behind) + grasp_approach_back_m_;
+    const double back = grasp_approach_back_m_, side = grasp_approach_side_m_;
+    const double dx = g[0] - puck[0];
+    if (std::abs(dx) <= grasp_approach_lane_m_ && g[1] <= puck[1]) return distance(g, puck);
+    const Xy behind = {puck[0], puck[1] - back};
+    if (g[1] <= behind[1] || std::abs(dx) >= side) {
+      if (g[1] <= behind[1]) return distance(g, behind) + back;
+      const Xy corner = {puck[0] + std::copysign(side, dx), behind[1]};
+      return distance(g, corner) + side + back;
+    }
+    const double top_y = puck[1] + grasp_approach_ahead_m_;
+    double best = std::numeric_limits<double>::infinity();
+    for (const double sign : {-1.0, 1.0}) {
+      const double corner_x = puck[0] + sign * side;
+      if (corner_x < reach_m_[0][0] || corner_x > reach_m_[0][1]) continue;
+      const Xy corner = {corner_x, behind[1]};
+      const double way = g[1] > puck[1] ? distance(g, {corner_x, top_y}) + (top_y - behind[1])
+                                        : distance(g, corner);
+      best = std::min(best, way);
+    }
+    return best + side + back;
   }
   static Xy grasp_xy(const TaskState& s) { return {s.hand_pos_m[0], s.hand_pos_m[1]}; }
   static Xy puck_xy(const TaskState& s) { return {s.obj_pos_m[0], s.obj_pos_m[1]}; }
@@ -354,7 +383,8 @@ class PincerFamily final : public TaskFamily {
   Xy interior_closed_{}, interior_half_{}, handle_closed_{}, side_corner_closed_{};
   double puck_radius_m_ = 0;
   double grasp_w_reach_ = 0, grasp_w_jaws_ = 0, grasp_near_m_ = 0, grasp_radius_m_ = 0;
-  double grasp_approach_back_m_ = 0, grasp_approach_lane_m_ = 0;
+  double grasp_approach_back_m_ = 0, grasp_approach_lane_m_ = 0, grasp_approach_side_m_ = 0;
+  double grasp_approach_ahead_m_ = 0;
   double grasp_opening_max_rad_ = 0, grasp_bonus_ = 0;
   double fill_w_reach_ = 0, fill_w_puck_ = 0, fill_w_drawer_ = 0, fill_lane_half_width_m_ = 0;
   double fill_mouth_margin_m_ = 0, closed_tolerance_m_ = 0, fill_bonus_ = 0;
