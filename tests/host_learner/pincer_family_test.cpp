@@ -117,6 +117,9 @@ TEST_F(PincerFamilyTest, GraspPaysTheApproachFromBehindThePuckNotThroughIt) {
   EXPECT_NEAR(grasp_reward(0.1, -0.1), -10.0 * (std::hypot(0.1, 0.1 - back) + back), 1e-12);
   // 5 cm behind it, 1 cm off its x: straight in.
   EXPECT_NEAR(grasp_reward(0.01, -0.05), -10.0 * std::hypot(0.01, 0.05), 1e-12);
+  // 1 cm past its centre in the lane (the puck between the jaws): still the straight distance,
+  // so the reward has no cliff at the goal (the open jaws cost 0.8 there).
+  EXPECT_NEAR(grasp_reward(0.0, 0.01), -10.0 * 0.01 - 0.8, 1e-12);
   // Just ahead of it (the palm about to touch it): moving aside pays, moving toward it does not.
   EXPECT_GT(grasp_reward(0.01, 0.066), grasp_reward(0.0, 0.066));
   EXPECT_LE(grasp_reward(0.0, 0.05), grasp_reward(0.0, 0.066));

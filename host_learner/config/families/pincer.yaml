@@ -48,12 +48,13 @@ tasks:
     jaws_weight: 1.0            # per radian from the wanted opening (closed when near, else open)
     near_m: 0.02                # "near": the puck between the jaws
     # The approach (pincer_family.cpp): straight in from behind the puck (within approach_lane_m
-    # of its x, not ahead of it), from elsewhere by the point approach_back_m behind it (the
+    # of its x: the open jaws' inner faces 0.045 m off the axis minus the puck's radius; and not
+    # more than that ahead of its centre), from elsewhere by the point approach_back_m behind it (the
     # fingertips, 0.03 m ahead of the grasp point, then clear the puck's back), going round the
     # puck approach_side_m beside it (the palm's half width 0.055 + the puck's radius + 1 cm) and
     # approach_ahead_m ahead of it (the palm's back 0.042 m behind the grasp point + the radius).
     approach_back_m: 0.065
-    approach_lane_m: 0.015
+    approach_lane_m: 0.02
     approach_side_m: 0.09
     approach_ahead_m: 0.07
     grasp_radius_m: 0.015       # success: puck centre within this of the grasp point ...

@@ -11,13 +11,15 @@
 // the object, the open end farther away (arrive open, close on it), distances in metres and the
 // opening in radians. approach(g, puck): the way the grasp point still has to go to take the
 // puck between the jaws, which open toward +y, going round the puck (approach_m below): from
-// behind the puck (g within approach_lane_m of its x and not ahead of it) straight to it; from
+// behind the puck (g within approach_lane_m of its x and not more than that ahead of its
+// centre) straight to it; from
 // anywhere else to the point B approach_back_m behind it first, then in, passing the puck at
 // approach_side_m beside it (the palm's half width and the puck's radius) and approach_ahead_m
 // ahead of it (where the palm clears it). With the straight distance, a gripper coming from
 // ahead of the puck was paid for pushing it with the palm: reset-free, the pucks ended against
 // the walls; with the way to B alone, a gripper ahead of a puck against the front wall was paid
-// most for staying just short of touching it.
+// most for staying just short of touching it; with a lane ending at the puck's centre, the way
+// jumped by 0.4 m just past the goal, and no policy came within 1.5 cm of the puck.
 // Success: grasp: the puck's centre within grasp_radius_m of g and the opening below
 // grasp_opening_max_rad (closed on it: a puck between the jaws stops them at 0.4 rad);
 // fill_drawer: the puck's centre inside the closed drawer's interior and the drawer closed
@@ -303,33 +305,30 @@ class PincerFamily final : public TaskFamily {
   double wanted(double d, double near_m) const {
     return d <= near_m ? opening_range_rad_[0] : opening_range_rad_[1];
   }
-  // The grasp point's way to the puck (the file's header). The region where the gripper would
-  // touch the puck is taken as the box |x - puck x| < side, puck y - back < y < puck y + ahead,
-  // open only by the lane from behind; the way round it goes by its corners: from below the box
-  // straight to B; from beside it by its bottom corner C on that side; from above it, or inside
-  // it ahead of the puck's centre, by the top corner on the nearer side, then down to C (moving
-  // toward the puck from ahead is pushing it with the palm, and does not pay); from inside it
-  // behind the puck's centre out by the nearer bottom corner.
-  // Corners outside the reach (a puck against a side wall) are not used.
+  // The grasp point's way to the puck (the file's header). In the lane (|x - puck x| within
+  // lane, not more than lane ahead of the puck's centre, where the palm stops it anyway) straight
+  // to the puck: smooth at the goal. Elsewhere by B: from behind B straight to it; from beside
+  // the band |x - puck x| < side (behind its top edge, puck y + ahead) by the band's bottom
+  // corner C on that side; from ahead of the puck inside the band (where moving toward it is
+  // pushing it with the palm, and must not pay) by the top corner on the nearer side, then down
+  // the side to C; from inside the band behind the puck (the fingers at its flank) straight to
+  // B. Corners outside the reach (a puck against a side wall) are not used.
   double approach_m(Xy g, Xy puck) const {
     const double back = grasp_approach_back_m_, side = grasp_approach_side_m_;
-    const double dx = g[0] - puck[0];
-    if (std::abs(dx) <= grasp_approach_lane_m_ && g[1] <= puck[1]) return distance(g, puck);
+    const double lane = grasp_approach_lane_m_, dx = g[0] - puck[0];
+    if (std::abs(dx) <= lane && g[1] <= puck[1] + lane) return distance(g, puck);
     const Xy behind = {puck[0], puck[1] - back};
-    if (g[1] <= behind[1] || std::abs(dx) >= side) {
-      if (g[1] <= behind[1]) return distance(g, behind) + back;
-      const Xy corner = {puck[0] + std::copysign(side, dx), behind[1]};
-      return distance(g, corner) + side + back;
+    if (g[1] <= behind[1]) return distance(g, behind) + back;
+    if (std::abs(dx) >= side) {
+      return distance(g, {puck[0] + std::copysign(side, dx), behind[1]}) + side + back;
     }
+    if (g[1] <= puck[1] + lane) return distance(g, behind) + back;
     const double top_y = puck[1] + grasp_approach_ahead_m_;
     double best = std::numeric_limits<double>::infinity();
     for (const double sign : {-1.0, 1.0}) {
       const double corner_x = puck[0] + sign * side;
       if (corner_x < reach_m_[0][0] || corner_x > reach_m_[0][1]) continue;
-      const Xy corner = {corner_x, behind[1]};
-      const double way = g[1] > puck[1] ? distance(g, {corner_x, top_y}) + (top_y - behind[1])
-                                        : distance(g, corner);
-      best = std::min(best, way);
+      best = std::min(best, distance(g, {corner_x, top_y}) + (top_y - behind[1]));
     }
     return best + side + back;
   }
