@@ -142,6 +142,9 @@ int run(int argc, char** argv) {
                r.message.c_str(), static_cast<long long>(r.cycles),
                mtrf::safety::to_string(controller.mode()),
                faults.empty() ? "" : ", faults: ", faults.c_str());
+  // A shutdown command is not a clean exit: the unit's Restart=on-failure brings the controller
+  // back (docs/safety.md "Modes").
+  if (r.exit_code == 0 && controller.last_state().shutdown_requested) return 5;
   return r.exit_code;
 }
 

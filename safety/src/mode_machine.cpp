@@ -88,7 +88,12 @@ CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, ResetCheck 
       return CommandResult::Accepted;
     }
 
-    case Verb::Shutdown: shutdown_requested_ = true; return CommandResult::Accepted;
+    case Verb::Shutdown:
+      // A running session is the host's: stopping the controller under it (an operator's
+      // mistake, or a recorded message) would drop the robot mid-motion.
+      if (mode_ == Mode::Running) return CommandResult::RefusedMode;
+      shutdown_requested_ = true;
+      return CommandResult::Accepted;
   }
   return CommandResult::RefusedUnknownVerb;
 }

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
@@ -230,6 +231,58 @@ TEST(SimInTheLoop, PincerOpensToTheHandTargetOfItsActions) {
   EXPECT_LE(host.worst_position_excess_rad, 1e-3) << host.worst_joint;
   ctrl.signal(SIGTERM);
   EXPECT_EQ(ctrl.wait_exit(10s), 0) << ctrl.log();
+}
+
+// A shutdown command while a session runs is refused: the controller stays RUNNING and keeps
+// following the host's actions for another second of sim time (it would otherwise stop under a
+// robot in motion). Held first, the same command is accepted: the process stops within 2 s (wall
+// clock, with slack for this VM's stalls) and exits with status 5, a failure for systemd's
+// Restart=on-failure, so that a remote shutdown never leaves the robot without a controller.
+TEST(SimInTheLoop, ShutdownIsRefusedWhileRunningAndExitsNonZeroOnceHeld) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr)
+    GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
+  const std::string root = MTRF_SOURCE_DIR;
+  const std::string robot = root + "/config/robots/pincer.yaml";
+  const robot::Description d = robot::load_description(robot);
+  std::vector<double> targets;
+  for (const robot::Joint& j : d.joints) targets.push_back(j.home_rad);
+  Host host(d);
+  testing::Process sim({MTRF_SIM_BRIDGE, "--robot", robot, "--scene",
+                        root + "/models/scenes/pincer_drawer.xml", "--lockstep", "--lcm-url", kUrl},
+                       log_path("shutdown_sim"));
+  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--lockstep",
+                         "--no-auth", "--lcm-url", kUrl},
+                        log_path("shutdown_ctrl"));
+  ASSERT_TRUE(host.spin_until(
+      [&] { return host.status && host.status->mode == controller_status_t::MODE_IDLE; }, 30s))
+      << ctrl.log();
+  host.command(command_t::VERB_START_SESSION, 1);
+  int64_t answered = -1;
+  const auto serve = [&](int steps) {
+    for (int k = 0; k < steps; ++k) {
+      if (!host.spin_until(
+              [&] {
+                return host.obs && host.obs->step > answered &&
+                       host.obs->mode == controller_status_t::MODE_RUNNING;
+              },
+              10s)) {
+        return false;
+      }
+      answered = host.obs->step;
+      host.act(*host.obs, targets, 1);
+    }
+    return true;
+  };
+  ASSERT_TRUE(serve(5)) << ctrl.log();
+  host.command(command_t::VERB_SHUTDOWN, 1);
+  EXPECT_TRUE(serve(10)) << "still RUNNING a second of sim time after the refused shutdown\n"
+                         << ctrl.log();
+  host.command(command_t::VERB_HOLD, 1);
+  ASSERT_TRUE(host.spin_until(
+      [&] { return host.status && host.status->mode == controller_status_t::MODE_HOLD; }, 10s))
+      << ctrl.log();
+  host.command(command_t::VERB_SHUTDOWN, 1);
+  EXPECT_EQ(ctrl.wait_exit(2s), 5) << ctrl.log();
 }
 
 }  // namespace

@@ -185,11 +185,15 @@ TEST_F(ModeMachineTest, HoldCommandStopsARunningSession) {
   EXPECT_EQ(m.command_rt(Verb::Hold, 2, true, events), CommandResult::Accepted);  // idempotent
 }
 
-TEST_F(ModeMachineTest, ShutdownIsRequestedWithoutChangingMode) {
+TEST_F(ModeMachineTest, ShutdownIsRefusedWhileRunningAndRequestedOtherwiseWithoutChangingMode) {
   start(2);
+  EXPECT_EQ(m.command_rt(Verb::Shutdown, 2, true, events), CommandResult::RefusedMode);
+  EXPECT_FALSE(m.shutdown_requested());
+  EXPECT_EQ(m.mode(), Mode::Running);
+  ASSERT_EQ(m.command_rt(Verb::Hold, 2, true, events), CommandResult::Accepted);
   EXPECT_EQ(m.command_rt(Verb::Shutdown, 0, true, events), CommandResult::Accepted);
   EXPECT_TRUE(m.shutdown_requested());
-  EXPECT_EQ(m.mode(), Mode::Running);
+  EXPECT_EQ(m.mode(), Mode::Hold);
 }
 
 TEST_F(ModeMachineTest, UnknownVerbsAreRefused) {

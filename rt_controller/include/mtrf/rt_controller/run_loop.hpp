@@ -38,7 +38,7 @@ struct LoopOptions {
 };
 
 struct LoopResult {
-  int exit_code = 0;  // 0 ok, 3 RT set-up refused (--require-rt)
+  int exit_code = 0;  // 0 ok, 3 RT set-up refused (--require-rt), 5 stopped by a shutdown command
   int64_t cycles = 0;
   std::string message;  // what the loop reports once (RT set-up, why it stopped)
 };

@@ -62,6 +62,7 @@ class ModeMachine {
   // A validated command. `reset_check` is the controller's verdict on the measured state (only
   // reset_fault uses it): Inside -> IDLE; WorkspaceOnly -> RECOVERING when workspace is the only
   // latched fault (any other latched cause needs the operator: refused); Outside -> refused.
+  // shutdown is refused while RUNNING (hold first).
   CommandResult command_rt(Verb verb, int64_t session_id, ResetCheck reset_check,
                            EventList& events);
   // The same with a yes/no verdict (true: Inside, false: Outside).
