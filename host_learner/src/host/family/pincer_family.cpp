@@ -12,10 +12,9 @@
 // opening in radians. approach(g, puck): the way the grasp point still has to go to take the
 // puck between the jaws, which open toward +y, going round the puck (approach_m below): from
 // behind the puck (g within approach_lane_m of its x and not more than that ahead of its
-// centre) straight to it; from
-// anywhere else to the point B approach_back_m behind it first, then in, passing the puck at
-// approach_side_m beside it (the palm's half width and the puck's radius) and approach_ahead_m
-// ahead of it (where the palm clears it). With the straight distance, a gripper coming from
+// centre) straight to it; from anywhere else to the point B approach_back_m behind it first,
+// then in, passing the puck at approach_side_m beside it (the palm's half width and the puck's
+// radius) and approach_ahead_m ahead of it (where the palm clears it). With the straight distance, a gripper coming from
 // ahead of the puck was paid for pushing it with the palm: reset-free, the pucks ended against
 // the walls; with the way to B alone, a gripper ahead of a puck against the front wall was paid
 // most for staying just short of touching it; with a lane ending at the puck's centre, the way
