@@ -565,6 +565,71 @@ TEST(PincerDrawerScene, APuckPressedByTheGripperAtFullTorqueStaysOutOfTheFenceAn
   }
 }
 
+// The open jaws' stops against the gantry's full push (3 N m through 0.05 m/rad: 60 N): the puck
+// between the open jaws, against the right wall, and the x drive pushing the gripper into it, so
+// that the left finger's inside presses the puck into the wall and the puck presses the finger
+// outward. The fault: the jaws forced past their hard range (0.8 rad), a position_hard_limit
+// FAULT the controller cannot reset. The reaction wanted over 1 s: the jaws' motor angle stays
+// inside its hard range.
+TEST(PincerDrawerScene, TheOpenJawsStopsHoldAFingerPressedOrSlammedOutwardAtFullTorque) {
+  mtrf::test::MujocoHandlerGuard guard;
+  const ModelPtr model = mtrf::test::load_mjcf(source_path("models/scenes/pincer_drawer.xml"));
+  const mjModel& m = *model;
+  const auto qadr = [&](const char* joint) {
+    const int id = mj_name2id(&m, mjOBJ_JOINT, joint);
+    EXPECT_GE(id, 0) << joint;
+    return m.jnt_qposadr[id];
+  };
+  const auto actuator = [&](const char* name) { return mj_name2id(&m, mjOBJ_ACTUATOR, name); };
+  constexpr double kRatio = 0.05, kPuckR = 0.025, kHardMax = 0.8;
+  const DataPtr data(mj_makeData(model.get()));
+  mjData& d = *data;
+  // The puck's centre against the right wall (x = 0.175); the left finger's inner face (0.045 m
+  // off the axis at 0.78 rad: 0.005 + 0.05 x 0.78) at the puck's left edge.
+  d.qpos[qadr("x_drive")] = (0.175 - kPuckR + 0.005 + kRatio * 0.78) / kRatio;
+  d.qpos[qadr("y_drive")] = 0.0;
+  d.qpos[qadr("pincer")] = 0.78;
+  const int puck = qadr("object_joint");
+  d.qpos[puck + 0] = 0.175;
+  d.qpos[puck + 1] = 0.0;
+  d.qpos[puck + 2] = kPuckR;
+  mtrf::sim::satisfy_joint_equalities(m, d);
+  mj_forward(&m, &d);
+  double widest = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    d.ctrl[actuator("x_drive")] = 3.0;
+    d.ctrl[actuator("pincer")] = 0.3;  // jaws held open
+    mj_step(&m, &d);
+    widest = std::max(widest, d.qpos[qadr("pincer")]);
+  }
+  std::printf("[ pincer jaws ] pressed outward at full torque: opened to %.4f rad\n", widest);
+  EXPECT_LE(widest, kHardMax);
+  EXPECT_EQ(warning_counts(d), "");
+
+  // The same finger slammed outward: the handle post between the open jaws, the gripper moving
+  // -x at the drive's velocity limit (8 rad/s: 0.4 m/s) and pushed on at full torque, so that the
+  // right finger's inside hits the post (the drawer closed: the post at (0.245, 0.062)).
+  const DataPtr slam(mj_makeData(model.get()));
+  mjData& e = *slam;
+  e.qpos[qadr("x_drive")] = (0.245 - 0.02) / kRatio;
+  e.qpos[qadr("y_drive")] = 0.062 / kRatio;
+  e.qpos[qadr("pincer")] = 0.78;
+  mtrf::sim::satisfy_joint_equalities(m, e);
+  e.qvel[m.jnt_dofadr[mj_name2id(&m, mjOBJ_JOINT, "x_drive")]] = -8.0;
+  e.qvel[m.jnt_dofadr[mj_name2id(&m, mjOBJ_JOINT, "x_axis")]] = -8.0 * kRatio;
+  mj_forward(&m, &e);
+  double slammed = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    e.ctrl[actuator("x_drive")] = -3.0;
+    e.ctrl[actuator("pincer")] = 0.3;
+    mj_step(&m, &e);
+    slammed = std::max(slammed, e.qpos[qadr("pincer")]);
+  }
+  std::printf("[ pincer jaws ] slammed onto the handle post: opened to %.4f rad\n", slammed);
+  EXPECT_LE(slammed, kHardMax);
+  EXPECT_EQ(warning_counts(e), "");
+}
+
 // The harness itself: a MuJoCo error must be reported, not kill the test binary (docs/design.md §3:
 // the default mju_error handler calls exit()), and a warning must be seen by the checks above.
 TEST(MujocoHarness, AnEngineErrorThrowsInsteadOfExiting) {
