@@ -107,7 +107,9 @@ joints:
     limits:
       position_min_rad: 0.0   # closed
       position_max_rad: 0.8   # fully open: inner faces 2 x 45 mm apart
-      soft_margin_rad: 0.02
+      # The model's stop for the motor engages this far inside too (models/pincer/robot.xml):
+      # jaws slammed open at 1.5 x their velocity limit stay 0.028 rad inside the hard range.
+      soft_margin_rad: 0.04
       # The jaws move at up to 7 rad/s by themselves (gains below), and the gantry can backdrive
       # them at up to its own 8 rad/s on top: a puck pinned against a finger's outside pushes it
       # in, the handle post wedged between the fingers pushes them apart. velocity_limit's

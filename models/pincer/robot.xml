@@ -40,10 +40,13 @@
        are stiffer still (2 ms, impedance 0.99-0.999):  with 5 ms, the fingers' and carriages'
        small masses let the jaws' motor turn 0.23 rad past the fingers stopped on a squeezed
        puck, so the opening read 0.17 rad with the puck held at 0.4.
-       The jaws' stops (the motor's and each finger's) engage 0.02 rad (1 mm) inside and are
-       stiffer (2 ms): the gantry can slam a finger outward onto its stop at 6 rad/s (a puck
-       between the open jaws pushed sideways), and with the 0.01 rad margin that went 0.3 mrad
-       past the hard range (a position_hard_limit FAULT in training). -->
+       The jaws' stops are stiffer (2 ms) and engage farther inside: each finger's 0.02 rad
+       (1 mm), the motor's 0.04 rad (the YAML soft margin). The gantry can slam a finger outward
+       onto its stop at 6 rad/s (a puck between the open jaws pushed sideways), and with a 0.01
+       rad margin that went 0.3 mrad past the hard range; the jaws opening by themselves at
+       21 rad/s (1.5 x their velocity limit, where velocity_limit faults) at full torque peak at
+       0.798 rad with the motor's stop 0.02 rad inside, at 0.772 with 0.04 (tested in
+       tests/sim_bridge/models_test.cpp). -->
   <default>
     <default class="pincer_drive">
       <joint type="hinge" axis="0 0 1" limited="true" armature="0.00125" damping="0.02"
@@ -80,7 +83,7 @@
       </body>
       <body name="pincer_jaw_pulley" pos="-0.2 -0.3 0.12">
         <joint class="pincer_drive" name="pincer" range="0 0.8" armature="0.0005" damping="0.005"
-               margin="0.02" solreflimit="0.002 1"/>
+               margin="0.04" solreflimit="0.002 1"/>
         <geom class="pincer_drive" name="pincer_jaw_pulley_geom" size="0.01 0.005" mass="0.02"/>
       </body>
       <body name="pincer_x_carriage" pos="0 0 0.12">

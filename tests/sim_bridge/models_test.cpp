@@ -570,7 +570,8 @@ TEST(PincerDrawerScene, APuckPressedByTheGripperAtFullTorqueStaysOutOfTheFenceAn
 // that the left finger's inside presses the puck into the wall and the puck presses the finger
 // outward. The fault: the jaws forced past their hard range (0.8 rad), a position_hard_limit
 // FAULT the controller cannot reset. The reaction wanted over 1 s: the jaws' motor angle stays
-// inside its hard range.
+// inside its hard range; and the jaws opening onto their stop by themselves at up to 1.5 x their
+// velocity limit stay 0.02 rad inside it.
 TEST(PincerDrawerScene, TheOpenJawsStopsHoldAFingerPressedOrSlammedOutwardAtFullTorque) {
   mtrf::test::MujocoHandlerGuard guard;
   const ModelPtr model = mtrf::test::load_mjcf(source_path("models/scenes/pincer_drawer.xml"));
@@ -628,6 +629,29 @@ TEST(PincerDrawerScene, TheOpenJawsStopsHoldAFingerPressedOrSlammedOutwardAtFull
   std::printf("[ pincer jaws ] slammed onto the handle post: opened to %.4f rad\n", slammed);
   EXPECT_LE(slammed, kHardMax);
   EXPECT_EQ(warning_counts(e), "");
+
+  // The jaws opening by themselves onto their stop at full torque (1 N m), from 0.7 rad at up
+  // to 1.5 x their velocity limit (21 rad/s, where velocity_limit faults).
+  for (const double from_rad_s : {0.0, 7.0, 14.0, 21.0}) {
+    const DataPtr open(mj_makeData(model.get()));
+    mjData& o = *open;
+    o.qpos[qadr("pincer")] = 0.7;
+    mtrf::sim::satisfy_joint_equalities(m, o);
+    for (const char* j : {"pincer", "finger_left", "finger_right"}) {
+      const double ratio = std::string(j) == "pincer" ? 1.0 : kRatio;
+      o.qvel[m.jnt_dofadr[mj_name2id(&m, mjOBJ_JOINT, j)]] = ratio * from_rad_s;
+    }
+    mj_forward(&m, &o);
+    double peak = 0.0;
+    for (int k = 0; k < 300; ++k) {
+      o.ctrl[actuator("pincer")] = 1.0;
+      mj_step(&m, &o);
+      peak = std::max(peak, o.qpos[qadr("pincer")]);
+    }
+    std::printf("[ pincer jaws ] opened at %.0f rad/s onto the stop: peak %.4f rad\n", from_rad_s,
+                peak);
+    EXPECT_LE(peak, kHardMax - 0.02) << from_rad_s << " rad/s";
+  }
 }
 
 // The harness itself: a MuJoCo error must be reported, not kill the test binary (docs/design.md §3:
