@@ -500,6 +500,13 @@ TEST(PincerDrawerScene, TheFenceAndTheDrawerFrameStopTheBlockButNotThePincer) {
   EXPECT_LE(data->qpos[adr + 1], 0.38 - 0.02 + 0.002) << "the block's centre after 0.2 s";
 }
 
+// The qpos address of the named joint (a missing joint fails the test).
+int joint_qpos_address(const mjModel& m, const char* joint) {
+  const int id = mj_name2id(&m, mjOBJ_JOINT, joint);
+  EXPECT_GE(id, 0) << joint;
+  return id < 0 ? 0 : m.jnt_qposadr[id];
+}
+
 // The 2D pincer's gripper passes through the fence and the drawer's frame (they stop the puck
 // only: models/scenes/pincer_drawer.xml), so it can press a puck into them with its full drive
 // torque (3 N m through 0.05 m/rad: 60 N). The fault: a puck pressed through a wall and off the
@@ -512,11 +519,7 @@ TEST(PincerDrawerScene, APuckPressedByTheGripperAtFullTorqueStaysOutOfTheFenceAn
   mtrf::test::MujocoHandlerGuard guard;
   const ModelPtr model = mtrf::test::load_mjcf(source_path("models/scenes/pincer_drawer.xml"));
   const mjModel& m = *model;
-  const auto qadr = [&](const char* joint) {
-    const int id = mj_name2id(&m, mjOBJ_JOINT, joint);
-    EXPECT_GE(id, 0) << joint;
-    return m.jnt_qposadr[id];
-  };
+  const auto qadr = [&](const char* joint) { return joint_qpos_address(m, joint); };
   const auto actuator = [&](const char* name) { return mj_name2id(&m, mjOBJ_ACTUATOR, name); };
   struct Case {
     const char* what;
@@ -576,11 +579,7 @@ TEST(PincerDrawerScene, TheOpenJawsStopsHoldAFingerPressedOrSlammedOutwardAtFull
   mtrf::test::MujocoHandlerGuard guard;
   const ModelPtr model = mtrf::test::load_mjcf(source_path("models/scenes/pincer_drawer.xml"));
   const mjModel& m = *model;
-  const auto qadr = [&](const char* joint) {
-    const int id = mj_name2id(&m, mjOBJ_JOINT, joint);
-    EXPECT_GE(id, 0) << joint;
-    return m.jnt_qposadr[id];
-  };
+  const auto qadr = [&](const char* joint) { return joint_qpos_address(m, joint); };
   const auto actuator = [&](const char* name) { return mj_name2id(&m, mjOBJ_ACTUATOR, name); };
   constexpr double kRatio = 0.05, kPuckR = 0.025, kHardMax = 0.8;
   const DataPtr data(mj_makeData(model.get()));
