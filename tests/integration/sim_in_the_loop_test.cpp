@@ -183,6 +183,19 @@ TEST(SimInTheLoop, LockstepHomesFollowsActionsHoldsAndFaultsWhenTheSimDies) {
   EXPECT_EQ(ctrl.wait_exit(10s), 0) << ctrl.log();
 }
 
+// sim_bridge on `scene` and rt_controller (no auth) for `robot`, both in lockstep, each logging
+// under `tag`.
+struct LockstepPair {
+  LockstepPair(const std::string& robot, const std::string& scene, const std::string& tag)
+      : sim({MTRF_SIM_BRIDGE, "--robot", robot, "--scene", scene, "--lockstep", "--lcm-url", kUrl},
+            log_path(tag + "_sim")),
+        ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--lockstep", "--no-auth",
+              "--lcm-url", kUrl},
+             log_path(tag + "_ctrl")) {}
+  testing::Process sim;
+  testing::Process ctrl;
+};
+
 // The pincer's joints are all commanded by hand_q_target (config/robots/pincer_arm.yaml): an action
 // holding the arm at home and the opening (the last target) at 0.7 rad opens the pincer from home
 // (0.4 rad) to 0.7 rad within 2 s of sim time.
@@ -196,13 +209,8 @@ TEST(SimInTheLoop, PincerOpensToTheHandTargetOfItsActions) {
   std::vector<double> targets;
   for (const robot::Joint& j : d.joints) targets.push_back(j.home_rad);
   Host host(d);
-  testing::Process sim(
-      {MTRF_SIM_BRIDGE, "--robot", robot, "--scene", root + "/models/scenes/pincer_arm_drawer.xml",
-       "--lockstep", "--lcm-url", kUrl},
-      log_path("pincer_sim"));
-  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--lockstep",
-                         "--no-auth", "--lcm-url", kUrl},
-                        log_path("pincer_ctrl"));
+  LockstepPair stack(robot, root + "/models/scenes/pincer_arm_drawer.xml", "pincer");
+  testing::Process& ctrl = stack.ctrl;
   ASSERT_TRUE(host.spin_until(
       [&] { return host.status && host.status->mode == controller_status_t::MODE_IDLE; }, 30s))
       << ctrl.log();
@@ -247,12 +255,8 @@ TEST(SimInTheLoop, ShutdownIsRefusedWhileRunningAndExitsNonZeroOnceHeld) {
   std::vector<double> targets;
   for (const robot::Joint& j : d.joints) targets.push_back(j.home_rad);
   Host host(d);
-  testing::Process sim({MTRF_SIM_BRIDGE, "--robot", robot, "--scene",
-                        root + "/models/scenes/pincer_drawer.xml", "--lockstep", "--lcm-url", kUrl},
-                       log_path("shutdown_sim"));
-  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--lockstep",
-                         "--no-auth", "--lcm-url", kUrl},
-                        log_path("shutdown_ctrl"));
+  LockstepPair stack(robot, root + "/models/scenes/pincer_drawer.xml", "shutdown");
+  testing::Process& ctrl = stack.ctrl;
   ASSERT_TRUE(host.spin_until(
       [&] { return host.status && host.status->mode == controller_status_t::MODE_IDLE; }, 30s))
       << ctrl.log();
