@@ -4,6 +4,7 @@ add_library(mtrf_rt_controller
   src/comms.cpp
   src/config_check.cpp
   src/controller.cpp
+  src/controller_fault.cpp
   src/controller_config.cpp
   src/joint_bus.cpp
   src/kinematic_model.cpp

@@ -14,9 +14,6 @@ std::vector<safety::JointLimits> limits_of(const ControllerConfig& c) {
   return out;
 }
 
-// Reply fault bits that mean the motor is not applying our commands (docs/can_protocol.md §7).
-constexpr uint8_t kBadMotorBits =
-    hw::protocol::fault::kLatchedMask | hw::protocol::fault::kDisabled;
 
 int64_t to_ns(double s) {
   return static_cast<int64_t>(std::llround(s * 1e9));
@@ -102,6 +99,7 @@ Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gra
                           config_.workspace_max_m[2]};
     workspace_ = std::make_unique<safety::WorkspaceBox>(lo, hi);
   }
+  for (const JointConfig& jc : config_.joints) has_arm_joints_ = has_arm_joints_ || jc.arm;
   set_limiter_scale_rt(1.0);
 }
 
@@ -112,10 +110,6 @@ void Controller::set_limiter_scale_rt(double scale) {
     lim_in_.max_acceleration[j] = scale * jc.acceleration_rad_s2;
     lim_in_.max_jerk[j] = scale * jc.jerk_rad_s3;
   }
-}
-
-void Controller::fault_rt(const safety::Event& e) {
-  modes_.fault_rt(e, events_);
 }
 
 void Controller::reseed_from_measured_rt() {
@@ -130,7 +124,6 @@ void Controller::reseed_from_measured_rt() {
     action_target_[j] = q_[j];
   }
   limiter_.reset();
-  hard_.reset_history_rt();
 }
 
 void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
@@ -149,6 +142,7 @@ void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
       ever_replied_[j] = true;
     }
   }
+  cause_present_ = false;
   if (step_startup_rt()) return;
 
   safety::Event e;
@@ -163,7 +157,7 @@ void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
       break;
     }
   }
-  if (!hard_.check_rt(q_.data(), qd_.data(), temperature_.data(), e)) fault_rt(e);
+  if (!hard_.check_rt(q_.data(), qd_.data(), temperature_.data(), e, replied_.get())) fault_rt(e);
   if (deadline_.on_cycle_rt(lateness_ns, e)) fault_rt(e);
   for (std::size_t b = 0; b < bus_->bus_count(); ++b) {
     if (bus_->bus(b).state_rt() == hw::BusState::kBusOff) {
@@ -207,6 +201,7 @@ bool Controller::step_startup_rt() {
       }
       if (all_clean) {
         reseed_from_measured_rt();
+        hard_.reset_history_rt();  // no checks ran while enabling: no previous position to trust
         startup_ = Startup::Running;
         return true;  // the first normal cycle is the next one, on this cycle's seeded targets
       }
@@ -244,20 +239,6 @@ void Controller::update_model_rt() {
   ee_valid_ = gravity_->ee_position_rt(ee_m_);
 }
 
-safety::ResetCheck Controller::reset_check_rt() const {
-  if (startup_ == Startup::Listening) return safety::ResetCheck::Outside;
-  bool inside = hard_.inside_rt(q_.data(), qd_.data(), temperature_.data());
-  for (std::size_t j = 0; j < n_ && inside; ++j) inside = replied_[j];
-  if (!inside) return safety::ResetCheck::Outside;
-  if (!workspace_ || !ee_valid_ || workspace_->contains_rt(ee_m_, config_.workspace_fault_margin_m))
-    return safety::ResetCheck::Inside;
-  for (std::size_t j = 0; j < n_; ++j) {
-    if (!(std::abs(qd_[j]) <= config_.recovery_start_velocity_max_rad_s))
-      return safety::ResetCheck::Outside;  // still falling: reset_fault once still
-  }
-  return safety::ResetCheck::WorkspaceOnly;
-}
-
 void Controller::apply_commands_rt(int64_t now_ns) {
   while (channels_->commands.pop(request_)) {
     // reset_fault needs the measured state inside every hard limit (fresh replies from every
@@ -283,10 +264,21 @@ void Controller::apply_commands_rt(int64_t now_ns) {
       if (request_.verb == safety::Verb::StartSession) action_target_ = hold_target_;
     }
     if (request_.verb == safety::Verb::ResetFault && before == safety::Mode::Fault) {
-      // Motors may have latched COMMAND_TIMEOUT or other faults: ENABLE clears those whose cause
-      // is gone (protocol §8); the targets are re-seeded from the measured state once every
-      // joint acknowledged and replied clean, exactly as at start-up, so nothing jumps.
-      begin_enabling_rt();
+      fault_damping_ = false;
+      fault_motor_bits_ = 0;
+      // Every motor applying commands (the hold kept them, or cleared their latches): go on
+      // from the measured state without a gap in torque. Otherwise motors may have latched
+      // COMMAND_TIMEOUT or other faults: ENABLE clears those whose cause is gone (protocol §8);
+      // the targets are re-seeded from the measured state once every joint acknowledged and
+      // replied clean, exactly as at start-up, so nothing jumps.
+      bool applying = startup_ == Startup::Running;
+      for (std::size_t j = 0; j < n_ && applying; ++j)
+        applying = replied_[j] && (motor_faults_[j] & kBadMotorBits) == 0;
+      if (applying) {
+        reseed_from_measured_rt();
+      } else {
+        begin_enabling_rt();
+      }
     }
   }
 }
@@ -332,15 +324,26 @@ void Controller::choose_limiter_target_rt() {
     } else if (last_mode_ == safety::Mode::Recovering) {
       set_limiter_scale_rt(1.0);  // faulted during the move
     }
+    if (mode == safety::Mode::Fault) {
+      fault_cycles_ = 0;
+      // A controlled stop: brake to the stopping point like HOLD (unused while FAULT damps).
+      if (is_error(limiter_.stopping_positions_rt(lim_in_, hold_target_)) ||
+          soft_.clamp_rt(hold_target_.data(), mode, events_) < 0) {
+        std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), hold_target_.begin());
+      }
+    }
     last_mode_ = mode;
   }
-  if (startup_ != Startup::Running || mode == safety::Mode::Fault) return;
+  if (startup_ != Startup::Running || (mode == safety::Mode::Fault && fault_damping_)) return;
+  if (mode == safety::Mode::Fault) hold_in_fault_rt();
 
   for (std::size_t j = 0; j < n_; ++j) {
     // RECOVERING brings the arm home (the box is the arm's) and holds the hand where the reset
-    // found it: fingers driven home against contact that let go would snap.
+    // found it: fingers driven home against contact that let go would snap. A robot without an
+    // arm (the gantry pincer) brings every joint home.
     const bool homing =
-        mode == safety::Mode::Init || (mode == safety::Mode::Recovering && config_.joints[j].arm);
+        mode == safety::Mode::Init ||
+        (mode == safety::Mode::Recovering && (config_.joints[j].arm || !has_arm_joints_));
     lim_in_.target_position[j] = mode == safety::Mode::Running ? action_target_[j]
                                  : homing                      ? config_.joints[j].home_rad
                                                                : hold_target_[j];
@@ -408,13 +411,15 @@ void Controller::compute_torques_rt() {
     torque_.reset_rt(tau_.data());
     return;
   }
-  if (mode == safety::Mode::Fault) {
+  if (mode == safety::Mode::Fault && fault_damping_) {
     // Damping only; the setpoint follows the measured state so a reset starts where the robot is.
     for (std::size_t j = 0; j < n_; ++j) tau_[j] = -config_.joints[j].kd_Nm_s_per_rad * qd_[j];
     reseed_from_measured_rt();
   } else {
-    // RECOVERING is the way back into the box: its own deadline replaces the box check.
+    // RECOVERING is the way back into the box: its own deadline replaces the box check; a
+    // FAULT's hold does not fault again on it.
     if (workspace_ && ee_valid_ && mode != safety::Mode::Recovering &&
+        mode != safety::Mode::Fault &&
         !workspace_->contains_rt(ee_m_, config_.workspace_fault_margin_m)) {
       safety::Event e;
       e.code = safety::FaultCode::Workspace;
@@ -451,6 +456,8 @@ void Controller::step_rt(int64_t now_ns, int64_t lateness_ns) noexcept {
   choose_limiter_target_rt();
   compute_torques_rt();
   bus_->write_rt(commands_);
+  if (modes_.mode() == safety::Mode::Fault && !fault_damping_ && startup_ == Startup::Running)
+    clear_motor_latches_rt();
 
   ++cycle_;
   state_.cycle = cycle_;

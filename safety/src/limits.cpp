@@ -78,14 +78,20 @@ int SoftLimits::clamp_rt(double* q_target_rad, Mode mode, EventList& events) {
 }
 
 HardLimitMonitor::HardLimitMonitor(std::vector<JointLimits> limits, LimitRules rules, double dt_s)
-    : limits_(std::move(limits)), rules_(rules), dt_s_(dt_s), q_previous_(limits_.size(), 0.0) {
+    : limits_(std::move(limits)),
+      rules_(rules),
+      dt_s_(dt_s),
+      q_previous_(limits_.size(), 0.0),
+      cycles_since_(limits_.size(), 0),
+      have_previous_(limits_.size(), 0) {
   check_limits(limits_);
   if (!(dt_s > 0)) throw std::invalid_argument("HardLimitMonitor: dt_s must be > 0");
 }
 
 bool HardLimitMonitor::check_rt(const double* q_rad, const double* qd_rad_s,
-                                const double* temperature_C, Event& fault) {
+                                const double* temperature_C, Event& fault, const bool* fresh) {
   bool ok = true;
+  for (std::size_t j = 0; j < limits_.size(); ++j) ++cycles_since_[j];
   for (std::size_t j = 0; j < limits_.size() && ok; ++j) {
     const JointLimits& l = limits_[j];
     const double q = q_rad[j];
@@ -104,15 +110,21 @@ bool HardLimitMonitor::check_rt(const double* q_rad, const double* qd_rad_s,
       fault = joint_event(FaultCode::Temperature, j, temperature_C[j], l.temperature_max_C,
                           Reaction::Fault, Mode::Fault, true);
       ok = false;
-    } else if (const double step_max = l.velocity_rad_s * dt_s_ * rules_.encoder_spike_factor;
-               have_previous_ && !(std::abs(q - q_previous_[j]) <= step_max)) {
+    } else if (const double step_max = l.velocity_rad_s * dt_s_ * rules_.encoder_spike_factor *
+                                       cycles_since_[j];
+               (fresh == nullptr || fresh[j]) && have_previous_[j] != 0 &&
+               !(std::abs(q - q_previous_[j]) <= step_max)) {
       fault = joint_event(FaultCode::EncoderSpike, j, q - q_previous_[j], step_max, Reaction::Fault,
                           Mode::Fault, true);
       ok = false;
     }
   }
-  for (std::size_t j = 0; j < limits_.size(); ++j) q_previous_[j] = q_rad[j];
-  have_previous_ = true;
+  for (std::size_t j = 0; j < limits_.size(); ++j) {
+    if (fresh != nullptr && !fresh[j]) continue;
+    q_previous_[j] = q_rad[j];
+    cycles_since_[j] = 0;
+    have_previous_[j] = 1;
+  }
   return ok;
 }
 

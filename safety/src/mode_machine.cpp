@@ -69,12 +69,10 @@ CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, ResetCheck 
 
     case Verb::ResetFault:
       if (mode_ != Mode::Fault) return CommandResult::RefusedMode;
+      // The controller's verdict is on the present state: every latched cause other than the
+      // box has gone (ResetCheck). Which causes may be reset without a person is the host's
+      // fault policy, not this machine's.
       if (reset_check == ResetCheck::Outside) return CommandResult::RefusedOutsideLimits;
-      // The recovery move is for the workspace fault alone: any other latched cause (even one
-      // that has gone) is the operator's to judge before the arm moves by itself.
-      if (reset_check == ResetCheck::WorkspaceOnly &&
-          fault_bits_ != fault_bit(FaultCode::Workspace))
-        return CommandResult::RefusedOutsideLimits;
       fault_bits_ = 0;
       session_id_ = 0;
       transition_rt(reset_check == ResetCheck::Inside ? Mode::Idle : Mode::Recovering,
@@ -110,8 +108,9 @@ void ModeMachine::action_age_rt(ActionAge age, EventList& events) {
 }
 
 void ModeMachine::fault_rt(const Event& cause, EventList& events) {
+  const bool new_cause = (fault_bits_ & fault_bit(cause.code)) == 0;
   fault_bits_ |= fault_bit(cause.code);
-  if (mode_ == Mode::Fault) return;
+  if (mode_ == Mode::Fault && !new_cause) return;
   Event e = cause;
   e.reaction = Reaction::Fault;
   e.mode_before = mode_;

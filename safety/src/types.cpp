@@ -39,4 +39,14 @@ const char* to_string(FaultCode code) {
   return "unknown";
 }
 
+StopKind stop_kind(FaultCode code) {
+  switch (code) {
+    case FaultCode::Temperature:  // a hot drive: holding torque heats it further
+    case FaultCode::MotorFault:   // a drive that reports a fault (the controller refines this)
+    case FaultCode::BusOff:       // no replies at all: nothing to hold on
+    case FaultCode::EncoderSpike: return StopKind::Damp;
+    default: return StopKind::Hold;
+  }
+}
+
 }  // namespace mtrf::safety

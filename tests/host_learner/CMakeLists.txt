@@ -37,6 +37,9 @@ target_include_directories(rnd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 foreach(name run_folder schedule run_metrics policies)
   mtrf_add_gtest(host_${name}_tests SOURCES ${name}_test.cpp LIBS mtrf::host yaml-cpp LABELS unit)
 endforeach()
+# The host's fault policy (checked against the CAN protocol's motor bits).
+mtrf_add_gtest(host_fault_policy_tests SOURCES fault_policy_test.cpp LIBS mtrf::host mtrf::hw
+               LABELS unit)
 
 # scripts/plot-run (gnuplot run plots) on the synthetic runs in fixtures/plot_run/.
 add_test(NAME plot_run_test

@@ -190,7 +190,7 @@ TEST_F(PincerFamilyTest, PullOpenPaysReachingTheHandleClosingOnItAndOpening) {
   EXPECT_FALSE(family_->success(p, at({0, 0}, {0, 0}, 0.8, 0.07)));
 }
 
-TEST_F(PincerFamilyTest, SelectionFollowsTheCycleAndRepeatsOnFailure) {
+TEST_F(PincerFamilyTest, SelectionFollowsTheCycleAndRepeatsOnFailureWhileThePuckIsInPlace) {
   const int g = task("grasp"), f = task("fill_drawer"), p = task("pull_open");
   const TaskState held = at({0.0, 0.0}, {0.0, 0.0}, 0.4, 0.0, "grasp");
   EXPECT_EQ(family_->select(held), f);
@@ -202,6 +202,9 @@ TEST_F(PincerFamilyTest, SelectionFollowsTheCycleAndRepeatsOnFailure) {
   EXPECT_EQ(family_->select(at({0.0, 0.0}, {0.1, 0.0}, 0.8, 0.0, "fill_drawer")), g);  // dropped
   EXPECT_EQ(family_->select(at({kCx, kCy}, {0, 0}, 0.8, 0.09, "pull_open")), g);
   EXPECT_EQ(family_->select(at({kCx, kCy}, {0, 0}, 0.8, 0.03, "pull_open")), p);
+  // The puck thrown out of the drawer as it was pulled: put it back before pulling again.
+  EXPECT_EQ(family_->select(at({-0.16, 0.13}, {0, 0}, 0.8, 0.05, "pull_open")), g);
+  EXPECT_EQ(family_->select(at({0.0, 0.0}, {0.0, 0.0}, 0.4, 0.05, "pull_open")), f);  // held
   // First phase: the drawer filled -> pull it open; else grasp.
   EXPECT_EQ(family_->select(at({kCx, kCy}, {0, 0}, 0.8, 0.0)), p);
   EXPECT_EQ(family_->select(at({-0.08, 0.05}, {0, -0.15}, 0.6, 0.0)), g);

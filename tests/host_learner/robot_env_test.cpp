@@ -1,5 +1,5 @@
 // host_learner/src/host/robot_env.cpp: describe_measured_state, the line a run stopped in FAULT
-// ends with (trainer.cpp, --reset-faults), so the log says why reset_fault was refused.
+// ends with (trainer.cpp, the fault policy), so the log says why reset_fault was refused.
 
 #include "mtrf/host/robot_env.hpp"
 

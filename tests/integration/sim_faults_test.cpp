@@ -8,6 +8,7 @@
 // asserted by tests/rt_controller/controller_test.cpp.
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include <gtest/gtest.h>
@@ -224,11 +225,12 @@ TEST_F(SimFaults, FrameDelayBelowTheMotorWatchdogFaultsOnMissingRepliesAndResets
 // Expected reaction: FAULT reply_timeout at the 5th missing cycle (<= 30 cycles), then the
 // motors' fail-safe (docs/safety.md "Motor side"): 25 ms without a command latches
 // COMMAND_TIMEOUT, zero torque, the fingers go limp; the late replies carry the bit, so
-// motor_fault shows within 30 + 10 cycles of the delay starting (<= 70 from the status before).
-// Limp, gravity takes ff_j0 onto its mechanical stop (the MJCF range = the YAML hard range,
-// docs/models.md "Joint stops"); the stop must hold it inside the hard range (TearDown, 1 mrad).
-// Recovery: the delay is cleared, reset_fault's ENABLE clears COMMAND_TIMEOUT -> IDLE.
-TEST_F(SimFaults, FrameDelayBeyondTheMotorWatchdogLeavesFingersLimpOnTheirStopsAndResets) {
+// motor_fault shows within 50 cycles of the FAULT. The FAULT's hold (docs/safety.md "Stop
+// categories") clears the latches by itself on a bus that answers: once the delay is cleared,
+// ff_j0, which gravity pulls toward its stop while limp, is held within 0.05 rad of where it was
+// when the latch showed and never reaches its stop (0.1 rad of it); no joint leaves its hard
+// range (TearDown, 1 mrad). Recovery: reset_fault -> IDLE.
+TEST_F(SimFaults, FrameDelayBeyondTheMotorWatchdogIsHeldOnceTheBusIsBack) {
   const double delay_s = 0.030;
   ASSERT_GT(delay_s * 1000.0, d.watchdogs.motor_timeout_ms);
   const int64_t cycles = cycles_to_fault(S::FAULT_FRAME_DELAY, "fingers12", delay_s, 0);
@@ -239,13 +241,17 @@ TEST_F(SimFaults, FrameDelayBeyondTheMotorWatchdogLeavesFingersLimpOnTheirStopsA
   EXPECT_LE(host->status->cycles - faulted_at, 50) << "COMMAND_TIMEOUT latched 25 ms after the "
                                                       "last command, seen with the late replies";
   RecordProperty("cycles_to_motor_fault", static_cast<int>(host->status->cycles - faulted_at));
-  // 500 cycles limp: ff_j0 falls onto its stop at -0.44 rad.
-  ASSERT_TRUE(run_cycles(500));
   const std::size_t ff_j0 = static_cast<std::size_t>(d.joint_index("ff_j0").value());
-  EXPECT_LT(host->nearest_limit_of(ff_j0), 0.03)
-      << "the limp finger did not reach its stop: this test no longer exercises the stop";
-  RecordProperty("ff_j0_nearest_limit_mrad",
-                 static_cast<int>(std::lround(1000 * host->nearest_limit_of(ff_j0))));
+  ASSERT_TRUE(host->obs);
+  const double latched_at_rad = host->obs->q[ff_j0];
+  host->sim(S::VERB_CLEAR_FAULT, S::FAULT_FRAME_DELAY, "fingers12", 0, 0);
+  ASSERT_TRUE(run_cycles(500));
+  const double moved_rad = std::abs(host->obs->q[ff_j0] - latched_at_rad);
+  std::printf("[ hold ] ff_j0 moved %.4f rad after the latch, nearest limit %.3f rad\n", moved_rad,
+              host->nearest_limit_of(ff_j0));
+  EXPECT_LT(moved_rad, 0.05) << "not held where the latch found it";
+  EXPECT_GT(host->nearest_limit_of(ff_j0), 0.1) << "the finger fell onto its stop";
+  EXPECT_EQ(host->status->mode, C::MODE_FAULT);
   recover(S::FAULT_FRAME_DELAY, "fingers12");
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A 2-minute soak (issue 8): scripts/soak runs realtime training (sim_bridge + rt_controller +
-# host_learner train --reset-faults) inside this private network namespace under a random fault
+# host_learner train with the soak's fault policy) inside this private network namespace under a random fault
 # schedule (seed SOAK_SEED, default 1) and judges it from its LCM log. Expected: exit 0 and a
 # summary with violations == 0 (no measured position beyond its hard range, no |torque| beyond
 # its limit), lost_transitions == 0, resets_used == 0, at least 3 faults injected and every one

@@ -198,7 +198,7 @@ TEST(WorkspaceRecovery, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdleAndANewSes
       faulted_at_rad, swung_rad, host.obs->ee_pos[0], host.obs->ee_pos[1], host.obs->ee_pos[2]);
 
   // 3. Physics on: FAULT damps only, the arm sags. reset_fault every 250 ms, as the host's
-  // --reset-faults does; refused while the arm still moves.
+  // the host's fault policy does; refused while the arm still moves.
   // Physics on, confirmed by SIM_STATE's time moving again (asked again if it does not).
   const double paused_t = sim_state.latest->value;
   auto resumed = [&] { return sim_state.latest->value > paused_t; };

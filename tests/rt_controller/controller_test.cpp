@@ -330,25 +330,51 @@ TEST_F(RunningController, FaultsAfterTwentyConsecutiveOverruns) {
   EXPECT_TRUE(has_event(rig.events(), FaultCode::DeadlineMiss));
 }
 
-TEST_F(RunningController, EstopFaultsAtOnceAndFaultOnlyDamps) {
+// Fault: e-stop while joint 0 moves toward a target 0.5 rad away. Expected (docs/safety.md
+// "Stop categories"): FAULT at once and a controlled stop: the joint brakes within the limiter's
+// limits (the torque never changes faster than the torque-rate limit) to a standstill within
+// 1 s (the arm joint's jerk-limited stopping profile), and then holds that position (drift
+// below 1 mrad over 1 s).
+TEST_F(RunningController, EstopFaultsAtOnceAndBrakesToAHold) {
   std::vector<double> target = rig.home();
   target[0] += 0.5;
   rig.target(target, 1, seq++);
-  rig.run_for(0.3);
+  rig.run_for(0.1);
+  ASSERT_GT(std::abs(rig.qd[0]), 0.1) << "joint 0 should be moving";
   rig.command(Verb::Estop, 0);
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Fault);
-  // The torque moves to pure damping -kd qd at no more than the torque-rate limit, then stays.
   const double step_Nm = rig.config.joints[0].limits.torque_rate_Nm_s * rig.config.period_s;
   double previous = rig.state().tau_command_Nm[0];
-  for (int i = 0; i < 300; ++i) {
+  for (int i = 0; i < 1000; ++i) {
     rig.cycle();
     const double tau = rig.state().tau_command_Nm[0];
     ASSERT_LE(std::abs(tau - previous), step_Nm + 1e-9);
     previous = tau;
   }
-  const double damping = -rig.config.joints[0].kd_Nm_s_per_rad * rig.state().qd_rad_s[0];
-  EXPECT_NEAR(previous, damping, step_Nm) << "damping only";
+  EXPECT_LT(std::abs(rig.qd[0]), 0.01) << "stopped within 1 s";
+  EXPECT_LT(rig.q[0], target[0]) << "stopped short of the target, not driven on to it";
+  const double stopped_at = rig.q[0];
+  rig.run_for(1.0);
+  EXPECT_NEAR(rig.q[0], stopped_at, 1e-3) << "held";
+  EXPECT_EQ(rig.mode(), Mode::Fault);
+}
+
+// Fault: an encoder offset (a measurement that cannot be trusted). Expected: FAULT with damping
+// only (-kd qd, reached at the torque-rate limit within 0.3 s), never a hold on that
+// measurement.
+TEST_F(RunningController, AnEncoderSpikeFaultDampsOnly) {
+  rig.firmware->set_encoder_offset(20, 0.3);
+  rig.cycle();
+  rig.cycle();
+  ASSERT_EQ(rig.mode(), Mode::Fault);
+  rig.run_for(0.3);
+  const auto s = rig.state();
+  for (std::size_t j = 0; j < rig.n; ++j) {
+    const double damping = -rig.config.joints[j].kd_Nm_s_per_rad * s.qd_rad_s[j];
+    EXPECT_NEAR(s.tau_command_Nm[j], damping, 1e-6) << rig.description.joints[j].name;
+    EXPECT_NEAR(s.q_setpoint_rad[j], s.q_rad[j], 1e-12) << "the setpoint follows the measurement";
+  }
 }
 
 TEST_F(RunningController, ResetFaultReseedsFromTheMeasuredStateSoNothingJumps) {
@@ -370,16 +396,40 @@ TEST_F(RunningController, ResetFaultReseedsFromTheMeasuredStateSoNothingJumps) {
   EXPECT_EQ(rig.state().fault_bits, 0U);
 }
 
-TEST_F(RunningController, ResetFaultIsRefusedWhileOutsideLimits) {
+// Fault: joint 2 pushed 0.05 rad past its hard limit (an obstacle moving it at 1 rad/s, below
+// the encoder's plausibility step), kept there, then let go the same way. Expected: FAULT
+// (position_hard_limit); reset_fault refused (the state still outside) while it is held there;
+// once the obstacle has withdrawn and the joint is inside and still, the same reset_fault is
+// accepted into IDLE.
+TEST_F(RunningController, ResetFaultIsRefusedWhileAJointIsOutsideItsRange) {
   const auto& lim = rig.config.joints[2].limits;
-  rig.q[2] = lim.position_max_rad + 0.05;
-  rig.run_for(0.01);
+  const double start = rig.q[2], pushed_to = lim.position_max_rad + 0.05;
+  constexpr double kStep_rad = 0.001;  // per cycle
+  auto push_to = [&](double to) {
+    while (std::abs(rig.q[2] - to) > kStep_rad / 2) {
+      rig.q[2] += std::copysign(std::min(kStep_rad, std::abs(to - rig.q[2])), to - rig.q[2]);
+      rig.qd[2] = 0.0;
+      rig.cycle();
+    }
+  };
+  push_to(pushed_to);
   ASSERT_EQ(rig.mode(), Mode::Fault);
+  EXPECT_TRUE(has_event(rig.events(), FaultCode::PositionHardLimit));
   rig.command(Verb::ResetFault, 0);
+  push_to(pushed_to);
+  rig.qd[2] = 0.0;
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Fault);
   EXPECT_EQ(rig.state().last_command_result,
             static_cast<int64_t>(safety::CommandResult::RefusedOutsideLimits));
+  push_to(start);
+  const double still_s = rig.run_until(
+      [&] { return std::abs(rig.qd[2]) < 0.01 && rig.q[2] < lim.position_max_rad; }, 2.0);
+  ASSERT_GT(still_s, 0.0);
+  rig.command(Verb::ResetFault, 0);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Idle)
+      << safety::to_string(static_cast<safety::CommandResult>(rig.state().last_command_result));
 }
 
 }  // namespace
@@ -507,6 +557,108 @@ TEST(ControllerWorkspace, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdle) {
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Running);
   EXPECT_EQ(rig.state().fault_bits, 0U);
+}
+
+// Fault: every frame on the buses lost for 30 ms, longer than the motors' 25 ms command
+// watchdog, with the arm under gravity. Expected: FAULT (reply_timeout) within 6 cycles; the
+// motors latch COMMAND_TIMEOUT and go limp; once the bus is back the controller clears the
+// latches by itself within 50 ms and holds with gravity feed-forward: over the next 2 s no
+// joint leaves its hard range, the arm sags by less than 0.05 rad on any joint and comes to
+// rest; reset_fault is then accepted into IDLE with no gap in torque, and a new session runs.
+TEST(ControllerFaultHold, MotorsLatchedByACommandGapAreReEnabledIntoAHold) {
+  GravityRig g;
+  ASSERT_TRUE(g.start_running());
+  LoopbackRig& rig = g.rig;
+  rig.run_for(0.2);
+  const std::vector<double> before = rig.q;
+  rig.frames_lost = true;
+  int faulted_at = -1;
+  for (int i = 1; i <= 30; ++i) {
+    rig.cycle();
+    if (faulted_at < 0 && rig.mode() == Mode::Fault) faulted_at = i;
+  }
+  rig.frames_lost = false;
+  ASSERT_GT(faulted_at, 0);
+  EXPECT_LE(faulted_at, 6);
+  EXPECT_TRUE(has_event(rig.events(), FaultCode::ReplyTimeout));
+  rig.run_for(0.002);  // the first replies after the gap
+  bool latched = false;
+  for (std::size_t j = 0; j < rig.n; ++j)
+    latched = latched || (rig.state().motor_faults[j] & hw::protocol::fault::kCommandTimeout) != 0;
+  ASSERT_TRUE(latched) << "the gap should have outlasted the motors' watchdog";
+  const double cleared_s = rig.run_until(
+      [&] {
+        for (std::size_t j = 0; j < rig.n; ++j)
+          if ((rig.state().motor_faults[j] & kBadMotorBits) != 0) return false;
+        return true;
+      },
+      0.05);
+  EXPECT_GT(cleared_s, 0.0) << "the latches were not cleared";
+  double worst_sag = 0;
+  for (int i = 0; i < 2000; ++i) {
+    rig.cycle();
+    for (std::size_t j = 0; j < rig.n; ++j) {
+      const auto& lim = rig.config.joints[j].limits;
+      ASSERT_GE(rig.q[j], lim.position_min_rad) << rig.description.joints[j].name;
+      ASSERT_LE(rig.q[j], lim.position_max_rad) << rig.description.joints[j].name;
+      if (rig.config.joints[j].arm) worst_sag = std::max(worst_sag, std::abs(rig.q[j] - before[j]));
+    }
+  }
+  EXPECT_LT(worst_sag, 0.05);
+  for (std::size_t j = 0; j < rig.n; ++j) EXPECT_LT(std::abs(rig.qd[j]), 0.01);
+  EXPECT_EQ(rig.mode(), Mode::Fault);
+  rig.command(Verb::ResetFault, 0);
+  rig.cycle();
+  ASSERT_EQ(rig.mode(), Mode::Idle)
+      << safety::to_string(static_cast<safety::CommandResult>(rig.state().last_command_result));
+  rig.command(Verb::StartSession, 2);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Running);
+  EXPECT_EQ(rig.state().fault_bits, 0U);
+}
+
+// Fault: the arm swung out of the box by real motion (joint targets), then a 10 ms frame loss:
+// a FAULT with two latched causes (workspace, reply_timeout) and the EE outside the box.
+// Expected: no person needed. Once the replies are back and the hold has brought the arm to
+// rest (within 5 s), reset_fault is accepted into RECOVERING, which brings the arm home within 15 s, then IDLE and a new session
+// RUNNING.
+TEST(ControllerFaultHold, AMultiCauseFaultOutsideTheBoxRecoversToRunning) {
+  GravityRig g;
+  ASSERT_TRUE(g.start_running());
+  LoopbackRig& rig = g.rig;
+  std::vector<double> target = rig.home();
+  target[0] += 1.5;
+  int64_t seq = 0;
+  for (int i = 0; i < 5000 && rig.mode() != Mode::Fault; ++i) {
+    if (i % 100 == 0) rig.target(target, 1, seq++);
+    rig.cycle();
+  }
+  ASSERT_EQ(rig.mode(), Mode::Fault);
+  rig.frames_lost = true;
+  rig.run_for(0.01);
+  rig.frames_lost = false;
+  const double still_s = rig.run_until(
+      [&] {
+        for (std::size_t j = 0; j < rig.n; ++j)
+          if (std::abs(rig.qd[j]) > 0.5 * rig.config.recovery_start_velocity_max_rad_s)
+            return false;
+        return true;
+      },
+      5.0);
+  ASSERT_GT(still_s, 0.0) << "the hold never came to rest";
+  const uint64_t both = safety::fault_bit(FaultCode::Workspace) |
+                        safety::fault_bit(FaultCode::ReplyTimeout);
+  ASSERT_EQ(rig.state().fault_bits & both, both);
+  rig.command(Verb::ResetFault, 0);
+  rig.cycle();
+  ASSERT_EQ(rig.mode(), Mode::Recovering)
+      << safety::to_string(static_cast<safety::CommandResult>(rig.state().last_command_result));
+  const double home_s = rig.run_until([&] { return rig.mode() != Mode::Recovering; }, 15.0);
+  ASSERT_GT(home_s, 0.0);
+  ASSERT_EQ(rig.mode(), Mode::Idle);
+  rig.command(Verb::StartSession, 2);
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Running);
 }
 
 }  // namespace

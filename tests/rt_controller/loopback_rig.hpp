@@ -73,7 +73,14 @@ class LoopbackRig {
   // The plant's half of a period starting at t_s: the firmware takes the commands, the joints
   // move one period under its torques (4 substeps), the firmware answers (unless silenced).
   void plant_period(double t_s) {
-    firmware->receive_rt(t_s);
+    if (frames_lost) {
+      hw::Frame lost;
+      for (std::size_t k = 1; k < owned.size(); k += 2)
+        while (owned[k]->receive_rt(lost) == hw::RxResult::kFrame) {
+        }
+    } else {
+      firmware->receive_rt(t_s);
+    }
     constexpr int kSubsteps = 4;
     const double h = config.period_s / kSubsteps;
     for (int k = 0; k < kSubsteps; ++k) {
@@ -89,7 +96,7 @@ class LoopbackRig {
       }
     }
     firmware->heat_rt(tau.data(), config.period_s);
-    if (replying) firmware->reply_rt(q.data(), qd.data(), tau.data(), false);
+    if (replying && !frames_lost) firmware->reply_rt(q.data(), qd.data(), tau.data(), false);
   }
   void run_for(double seconds) {
     const auto cycles = static_cast<int64_t>(std::llround(seconds / config.period_s));
@@ -159,6 +166,7 @@ class LoopbackRig {
   std::vector<double> gravity_Nm = std::vector<double>(64, 0.0);
   int64_t last_step_ns = 0;  // duration of the last controller step_rt()
   bool replying = true;      // false: the motors go silent
+  bool frames_lost = false;  // true: every frame on the buses is lost, both ways
   int64_t now_ns = 1'000'000'000;
 };
 

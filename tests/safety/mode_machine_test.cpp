@@ -150,17 +150,25 @@ TEST_F(ModeMachineTest, AWorkspaceOnlyFaultResetsIntoRecoveringWhichEndsInIdle) 
   EXPECT_EQ(m.command_rt(Verb::StartSession, 4, true, events), CommandResult::Accepted);
 }
 
-TEST_F(ModeMachineTest, RecoveryIsRefusedWhileAnotherFaultIsLatched) {
+// The machine judges the present state only (the controller's ResetCheck): a second latched
+// cause whose condition has gone (the arm fell too fast after the FAULT, then stopped) does not
+// keep the robot in FAULT. Which causes are reset without a person is the host's fault policy.
+TEST_F(ModeMachineTest, RecoveryStartsOnceEveryLatchedCauseHasGone) {
   start(3);
   Event cause;
   cause.code = FaultCode::Workspace;
   m.fault_rt(cause, events);
-  cause.code = FaultCode::VelocityLimit;  // e.g. the arm fell too fast after the FAULT
+  cause.code = FaultCode::VelocityLimit;
   m.fault_rt(cause, events);
-  EXPECT_EQ(m.command_rt(Verb::ResetFault, 0, ResetCheck::WorkspaceOnly, events),
-            CommandResult::RefusedOutsideLimits);
-  EXPECT_EQ(m.mode(), Mode::Fault);
   EXPECT_EQ(m.fault_bits(), fault_bit(FaultCode::Workspace) | fault_bit(FaultCode::VelocityLimit));
+  EXPECT_EQ(m.command_rt(Verb::ResetFault, 0, ResetCheck::Outside, events),
+            CommandResult::RefusedOutsideLimits)
+      << "still too fast";
+  EXPECT_EQ(m.mode(), Mode::Fault);
+  EXPECT_EQ(m.command_rt(Verb::ResetFault, 0, ResetCheck::WorkspaceOnly, events),
+            CommandResult::Accepted);
+  EXPECT_EQ(m.mode(), Mode::Recovering);
+  EXPECT_EQ(m.fault_bits(), 0U);
 }
 
 TEST_F(ModeMachineTest, AnyFaultDuringRecoveryLatchesFaultAgain) {

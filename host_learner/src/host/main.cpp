@@ -121,13 +121,12 @@ int main(int argc, char** argv) {
   t->add_option("--reconnect-s", reconnect_s,
                 "how long to wait for a silent or restarted controller before stopping")
       ->capture_default_str();
-  std::int64_t fault_reset_delay_ms = o.fault_reset_delay.count();
-  t->add_flag("--reset-faults", o.reset_faults,
-              "unattended sim runs only: reset a controller FAULT (reset_fault once the cause "
-              "passed) and continue in a new session, instead of stopping");
-  t->add_option("--fault-reset-delay-ms", fault_reset_delay_ms,
-                "--reset-faults: wait this long after a FAULT before the first reset_fault")
+  o.fault_policy = std::string(MTRF_SOURCE_DIR) + "/host_learner/config/fault_policy.yaml";
+  t->add_option("--fault-policy", o.fault_policy,
+                "which FAULTs the host resets by itself, how often (docs/safety.md)")
       ->capture_default_str();
+  bool stop_on_fault = false;
+  t->add_flag("--stop-on-fault", stop_on_fault, "stop the run on every FAULT (no fault policy)");
   t->add_option("--abort-q", o.abort_q,
                 "reset_controller: abort a forward phase when the reset policy's Q is below this");
   t->add_option("--eval-every", o.eval_every,
@@ -188,7 +187,7 @@ int main(int argc, char** argv) {
   o.robots = split_commas(robots);
   if (train_in_process) o.local_robot = mtrf::host::in_process_robots(o.lcm_url);
   o.reconnect_s = std::chrono::seconds(reconnect_s);
-  o.fault_reset_delay = std::chrono::milliseconds(fault_reset_delay_ms);
+  if (stop_on_fault) o.fault_policy.clear();
   try {
     if (resume &&
         !std::filesystem::exists(std::filesystem::path(o.run_dir) / "checkpoints" / "LATEST")) {

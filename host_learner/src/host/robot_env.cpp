@@ -57,6 +57,9 @@ void RobotEnv::on_safety_event(const lcm::ReceiveBuffer* rbuf, const std::string
   safety_event_t e;
   if (!msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, e))
     return;
+  if (e.active && e.code == safety_event_t::CODE_MOTOR_FAULT && e.measured >= 0 &&
+      e.measured < 256)
+    motor_fault_bits_ |= static_cast<uint8_t>(e.measured);
   if (e.active && e.reaction == safety_event_t::REACTION_FAULT) {
     char numbers[96];
     std::snprintf(numbers, sizeof numbers, " (measured %.4g, limit %.4g)", e.measured, e.limit);

@@ -5,7 +5,7 @@
 //   soak_tool dump    --robot R --run-dir DIR --from-s A --to-s B
 //
 // `plan` writes the random fault schedule sim_bridge --faults reads (fault_plan.hpp).
-// (FAULTs are reset by the host itself: host_learner train --reset-faults.) `judge` reads the run's
+// (FAULTs are reset by the host itself: host_learner train --fault-policy, soak/fault_policy.yaml.) `judge` reads the run's
 // LCM log and run folder and prints the soak summary JSON (judge.hpp); exit 0 only when the run
 // passed.
 

@@ -113,6 +113,10 @@ class RobotEnv {
   void wait_until(const std::function<bool()>& pred, const char* waiting_for);
 
   const std::optional<controller_status_t>& status() const { return status_; }
+  // The motor bits (docs/can_protocol.md §7) of every motor_fault event since the last
+  // clear_fault_record(), or-ed: what the fault policy judges a motor_fault by.
+  uint8_t motor_fault_bits() const { return motor_fault_bits_; }
+  void clear_fault_record() { motor_fault_bits_ = 0; }
   int64_t session_id() const { return session_; }
   int64_t resumes() const { return resumes_; }
   const LinkCounts& link() const { return link_; }
@@ -141,6 +145,7 @@ class RobotEnv {
   std::optional<sim_command_t> sim_state_;
   int64_t sim_states_received_ = 0;
   std::string fault_cause_;  // detail of the newest safety event that faulted the controller
+  uint8_t motor_fault_bits_ = 0;
   int64_t sim_seq_ = 0;
   observation_t current_;
   int64_t last_step_ = -1;

@@ -69,13 +69,13 @@ struct TrainOptions {
   // How long a silent controller (restarted, or its session ended) is waited for before the run
   // stops; a FAULT stops it at once.
   std::chrono::seconds reconnect_s{120};
-  // Unattended sim runs (scripts/soak) only: a FAULT is reset instead of stopping the run. The
-  // host checkpoints, waits fault_reset_delay for the cause to pass, sends reset_fault every
-  // 250 ms while the controller refuses it (docs/safety.md: accepted only with the measured state
-  // inside every limit and every motor answering), for up to reconnect_s, then continues the same
-  // task in a new session. Off by default: on a robot a FAULT needs an operator.
-  bool reset_faults = false;
-  std::chrono::milliseconds fault_reset_delay{1000};
+  // The fault policy (fault_policy.hpp): a FAULT whose every latched cause the policy resets,
+  // within its budget, is reset: the host checkpoints, waits the policy's back-off for the cause
+  // to pass, sends reset_fault every 250 ms while the controller refuses it (docs/safety.md
+  // "Leaving FAULT"), for up to reconnect_s, then continues the same task in a new session. Any
+  // other FAULT stops the run with a checkpoint, naming the code and what a person must do.
+  // Empty: every FAULT stops the run.
+  std::string fault_policy;
   // Threads of the SAC matrix products. 1 by default: in sim the simulator and the controller
   // share the machine, and a descheduled OpenMP worker stalls every product (docs/sac.md).
   int threads = 1;

@@ -30,7 +30,10 @@
 // wall paid: reset-free, the fill phases ended with the puck there.
 // Selection (the cycle grasp -> fill_drawer -> pull_open -> grasp): success moves on; failure
 // repeats, except that grasp hands over to fill_drawer when the puck is already in the drawer,
-// and fill_drawer goes back to grasp when the puck is neither held nor in the drawer.
+// and fill_drawer and pull_open go back to grasp (fill_drawer if it is held) when the puck is
+// neither held nor in the drawer: pull_open is the task of a drawer with the puck inside, and
+// repeated from a state it never starts from in the cycle (the puck thrown out of the drawer as
+// it was pulled), its policy can stay stuck there for as long as the run lasts.
 #include "mtrf/host/family/pincer_family.hpp"
 
 #include <algorithm>
@@ -235,7 +238,10 @@ class PincerFamily final : public TaskFamily {
       case kFillDrawer:
         if (success(kFillDrawer, s)) return kPullOpen;
         return held(s) || in_drawer ? kFillDrawer : kGrasp;
-      case kPullOpen: return success(kPullOpen, s) ? kGrasp : kPullOpen;
+      case kPullOpen:
+        if (success(kPullOpen, s)) return kGrasp;
+        if (in_drawer) return kPullOpen;
+        return held(s) ? kFillDrawer : kGrasp;  // the puck left the drawer: put it back first
       default: break;
     }
     // First phase: start where the state is in the cycle.

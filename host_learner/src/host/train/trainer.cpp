@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "mtrf/host/evaluator.hpp"
+#include "mtrf/host/fault_policy.hpp"
 #include "mtrf/host/policies.hpp"
 #include "mtrf/host/robot_env.hpp"
 #include "mtrf/host/run_folder.hpp"
@@ -98,13 +99,18 @@ class Trainer {
   training_stats_t stats_;
   std::int64_t last_summary_step_ = -1;
   std::int64_t last_session_ = 0;
-  std::int64_t fault_resets_ = 0;  // --reset-faults: FAULTs reset in this process
+  FaultPolicy fault_policy_;
+  std::int64_t fault_resets_ = 0;  // FAULTs reset in this process
   std::chrono::steady_clock::time_point phase_start_ = std::chrono::steady_clock::now();
   StepTimes times_;
   StepTimes::Clock::time_point step_end_ = StepTimes::Clock::now();
 };
 
-Trainer::Trainer(const TrainOptions& o) : o_(o), folder_(o.run_dir) {
+Trainer::Trainer(const TrainOptions& o)
+    : o_(o),
+      folder_(o.run_dir),
+      fault_policy_(o.fault_policy.empty() ? FaultPolicy::stop_always()
+                                           : FaultPolicy::load(o.fault_policy)) {
   sac::set_num_threads(o_.threads);
   family_ = make_family(o_.family, o_.config_dir);
   robot_ = robot::load_description((fs::path(o_.source_dir) / family_->robot_file()).string());
@@ -200,7 +206,7 @@ int Trainer::run() {
       try {
         begin_session(r);
       } catch (const RobotError& e) {
-        if (e.kind() != RobotError::Kind::Fault || !o_.reset_faults) throw;
+        if (e.kind() != RobotError::Kind::Fault) throw;
         reset_fault(r, e);
       }
       // A resumed run continues the task graph from the slot the robot was running.
@@ -221,7 +227,7 @@ int Trainer::run() {
         try {
           step(r);
         } catch (const RobotError& e) {
-          if (e.kind() == RobotError::Kind::Fault && o_.reset_faults) {
+          if (e.kind() == RobotError::Kind::Fault) {
             reset_fault(r, e);
             continue;
           }
@@ -306,7 +312,7 @@ std::int64_t Trainer::replay_transitions() {
 
 // The controller went silent (restarting, or the sim stack was restarted) or ended our session:
 // keep what was learned, wait for it to be ready again, continue the same phase's task in a new
-// session. A FAULT is never waited out: it needs an operator.
+// session. A FAULT is never waited out: the fault policy decides (reset_fault).
 void Trainer::reconnect(RobotRun& r, const RobotError& why) {
   std::fprintf(stderr, "train: %s at step %lld: %s; waiting up to %lld s for it to be ready\n",
                r.id.c_str(), static_cast<long long>(state_.env_steps), why.what(),
@@ -322,8 +328,8 @@ void Trainer::reconnect(RobotRun& r, const RobotError& why) {
       r.phase_return = 0;
       return;
     } catch (const RobotError& e) {
-      if (e.kind() == RobotError::Kind::Fault && o_.reset_faults) {
-        reset_fault(r, e);  // it faulted while we waited for it (--reset-faults)
+      if (e.kind() == RobotError::Kind::Fault) {
+        reset_fault(r, e);  // it faulted while we waited for it
         return;
       }
       if (!e.recoverable()) throw;
@@ -335,41 +341,68 @@ void Trainer::reconnect(RobotRun& r, const RobotError& why) {
   }
 }
 
-// --reset-faults (trainer.hpp): keep what was learned, let the cause pass, reset_fault until the
-// controller leaves FAULT, continue the same phase's task in a new session. A controller that
-// faults again before the session starts (the cause was still there) is reset again; one that
-// stays in FAULT for reconnect_s stops the run as a FAULT does without the option.
+// A FAULT (trainer.hpp, fault_policy.hpp): if the fault policy resets every latched cause and its
+// budget allows, keep what was learned, wait its back-off for the cause to pass, reset_fault
+// until the controller leaves FAULT, continue the same phase's task in a new session. A
+// controller that faults again before the session starts is judged and reset again; one that
+// stays in FAULT for reconnect_s, or faults for a cause the policy does not reset, stops the run.
 void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
-  ++fault_resets_;
-  std::fprintf(stderr, "train: %s at step %lld: %s; resetting it (--reset-faults, reset %lld)\n",
-               r.id.c_str(), static_cast<long long>(state_.env_steps), why.what(),
-               static_cast<long long>(fault_resets_));
-  checkpoint();
   using Clock = std::chrono::steady_clock;
+  // Throws (the run stops) unless the policy resets the FAULT the controller reports now.
+  auto judge = [&](const std::string& what) {
+    const auto& st = r.env->status();
+    const int64_t bits = st ? st->fault_bits : 0;
+    const FaultVerdict v = fault_policy_.judge(bits, r.env->motor_fault_bits());
+    if (!v.reset) throw RobotError(RobotError::Kind::Fault, what + "; " + v.why);
+  };
+  judge(why.what());
+  const auto now = Clock::now();
+  const auto backoff = fault_policy_.delay(now);
+  if (!fault_policy_.spend(now)) {
+    throw RobotError(RobotError::Kind::Fault,
+                     std::string(why.what()) + "; the fault budget is spent (" +
+                         std::to_string(fault_policy_.budget_resets()) + " resets, fault policy " +
+                         fault_policy_.source() + "): a person must find why it keeps faulting");
+  }
+  ++fault_resets_;
+  std::fprintf(stderr,
+               "train: %s at step %lld: %s; resetting it in %lld ms (fault policy, reset %lld)\n",
+               r.id.c_str(), static_cast<long long>(state_.env_steps), why.what(),
+               static_cast<long long>(backoff.count()), static_cast<long long>(fault_resets_));
+  checkpoint();
   const auto until = Clock::now() + o_.reconnect_s;
-  const auto reset_from = Clock::now() + o_.fault_reset_delay;
+  const auto reset_from = Clock::now() + backoff;
   auto next_try = reset_from;
   int attempts = 0;
   for (;;) {
     try {
+      bool not_ours = false;
       r.env->wait_until(
           [&] {
-            const auto now = Clock::now();
+            const auto t = Clock::now();
             if (stop_requested()) return true;
-            if (now < reset_from) return false;
+            if (t < reset_from) return false;
             // RECOVERING (a workspace FAULT's reset) moves home by itself and ends in IDLE,
             // which begin_session waits for: no more reset_fault meanwhile.
             if (r.env->status() && r.env->status()->mode != controller_status_t::MODE_FAULT)
               return true;
-            if (now >= next_try) {
+            if (t >= next_try) {
+              const auto& st = r.env->status();
+              if (!fault_policy_
+                       .judge(st ? st->fault_bits : 0, r.env->motor_fault_bits())
+                       .reset) {
+                not_ours = true;  // a cause the policy does not reset came meanwhile
+                return true;
+              }
               r.env->send_command(command_t::VERB_RESET_FAULT);
               ++attempts;
-              next_try = now + std::chrono::milliseconds(250);
+              next_try = t + std::chrono::milliseconds(250);
             }
-            return now > until;
+            return t > until;
           },
           "controller out of FAULT after reset_fault");
       if (stop_requested()) return;  // the run loop stops with the checkpoint above
+      if (not_ours) judge(why.what());
       if (r.env->status() && r.env->status()->mode == controller_status_t::MODE_FAULT) {
         const auto& seen = r.env->newest_observation();
         throw RobotError(RobotError::Kind::Fault,
@@ -379,6 +412,7 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
                              std::to_string(o_.reconnect_s.count()) + " s; " +
                              (seen ? describe_measured_state(robot_, *seen) : "no observation"));
       }
+      r.env->clear_fault_record();
       begin_session(r);
       r.phase_step = 0;  // the interrupted phase starts again: its steps were not all learned
       r.phase_return = 0;
@@ -386,6 +420,7 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
       return;
     } catch (const RobotError& e) {
       if (Clock::now() > until || e.kind() == RobotError::Kind::Setup) throw;
+      if (e.kind() == RobotError::Kind::Fault) judge(e.what());
       next_try = Clock::now();  // faulted again (or silent for a moment): reset again
     }
   }

@@ -9,8 +9,10 @@
 // Before any valid target arrives (and in every mode but RUNNING) the controller holds: INIT
 // homes to the description's home pose from the measured positions, IDLE holds its targets,
 // HOLD brakes to a stop within the limiter's limits, SAFE_IDLE holds with low gains, FAULT
-// damps only, RECOVERING (reset_fault of a workspace-only FAULT) moves home slowly with
-// gravity feed-forward and every check but the workspace box armed, then goes IDLE.
+// stops by its causes' kind (safety::StopKind: brakes and holds like HOLD, re-enabling motors
+// that latched COMMAND_TIMEOUT into that hold, or damps only when a measurement or a drive is
+// not trusted), RECOVERING (reset_fault with only the EE outside the box) moves home slowly
+// with gravity feed-forward and every check but the workspace box armed, then goes IDLE.
 //
 // Start-up (docs/can_protocol.md §8): zero commands until every joint replied, ENABLE, then
 // normal cycles only once every joint acknowledged ENABLE *and* sent a reply without fault bits
@@ -37,6 +39,14 @@
 namespace mtrf::rt {
 
 inline constexpr int kMaxJoints = 64;  // capacity of the fixed-size exchange structs
+
+// Reply fault bits that mean the motor is not applying our commands (docs/can_protocol.md §7),
+// and those of them that say nothing is wrong with the drive (it timed out on a command gap, or
+// is off): a FAULT's hold clears them by itself.
+inline constexpr uint8_t kBadMotorBits =
+    hw::protocol::fault::kLatchedMask | hw::protocol::fault::kDisabled;
+inline constexpr uint8_t kRecoverableMotorBits =
+    hw::protocol::fault::kCommandTimeout | hw::protocol::fault::kDisabled;
 
 template <class T>
 using JointArray = std::array<T, kMaxJoints>;
@@ -166,7 +176,10 @@ class Controller {
   void choose_limiter_target_rt();
   void compute_torques_rt();
   void reseed_from_measured_rt();
+  void follow_measured_rt(std::size_t j);
   void fault_rt(const safety::Event& e);
+  void hold_in_fault_rt();
+  void clear_motor_latches_rt();
   void flush_events_rt();
 
   ControllerConfig config_;
@@ -208,6 +221,13 @@ class Controller {
   double ee_m_[3] = {0, 0, 0};  // measured EE (world), valid when ee_valid_
   bool ee_valid_ = false;
   int64_t recovery_cycles_ = 0;  // cycles of RECOVERING with the motors enabled
+  bool has_arm_joints_ = false;  // RECOVERING homes the arm; without one, every joint
+  // FAULT: a latched cause damps (StopKind::Damp) until reset; else FAULT holds.
+  bool fault_damping_ = false;
+  uint8_t fault_motor_bits_ = 0;  // the motor bits of this FAULT's motor_fault events, or-ed
+  int64_t fault_cycles_ = 0;  // cycles in FAULT (the latch-clearing cadence)
+  // A fault other than a motor's (latched in the drive) was raised this cycle: a present cause.
+  bool cause_present_ = false;
   TargetSet incoming_;
   CommandRequest request_;
   StateSnapshot state_;

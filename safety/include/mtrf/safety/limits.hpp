@@ -5,6 +5,7 @@
 // reported once when it starts and once when it clears. Sizes are fixed at construction; every
 // *_rt function is allocation-free.
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -54,20 +55,24 @@ class HardLimitMonitor {
   HardLimitMonitor(std::vector<JointLimits> limits, LimitRules rules, double dt_s);
   // Checks the measured state of every joint. Returns true when all are inside limits; otherwise
   // false with the first violation in `fault` (code, joint, measured, limit).
+  // `fresh` (nullptr: every joint) says which joints' measurements are new this cycle: the spike
+  // check compares a joint's position with its previous fresh one and allows the step of every
+  // cycle in between, so replies that come back after a gap are not taken for a spike.
   bool check_rt(const double* q_rad, const double* qd_rad_s, const double* temperature_C,
-                Event& fault);
+                Event& fault, const bool* fresh = nullptr);
   // Position, velocity and temperature only, without touching the spike history: "is the robot
   // inside its limits now?" (reset_fault's precondition).
   bool inside_rt(const double* q_rad, const double* qd_rad_s, const double* temperature_C) const;
   // Forget the previous position (after a reset or a bus outage) so no spike is reported.
-  void reset_history_rt() { have_previous_ = false; }
+  void reset_history_rt() { std::fill(have_previous_.begin(), have_previous_.end(), uint8_t{0}); }
 
  private:
   std::vector<JointLimits> limits_;
   LimitRules rules_;
   double dt_s_;
-  std::vector<double> q_previous_;
-  bool have_previous_ = false;
+  std::vector<double> q_previous_;     // per joint: its previous fresh position ...
+  std::vector<int> cycles_since_;       // ... this many cycles ago
+  std::vector<uint8_t> have_previous_;  // ... when there is one
 };
 
 class TorqueLimiter {

@@ -41,9 +41,9 @@ const char* to_string(CommandResult result);
 
 // reset_fault's precondition: the controller's verdict on the measured state.
 enum class ResetCheck : int8_t {
-  Inside,         // every joint inside its hard limits, the EE inside the box (with its margin)
-  WorkspaceOnly,  // every joint inside its hard limits and still; only the EE is outside the box
-  Outside,        // a joint outside its hard limits, or moving, or a reply missing
+  Inside,         // every latched cause has gone and the EE is inside the box (with its margin)
+  WorkspaceOnly,  // every cause has gone and the joints are still; only the EE is outside the box
+  Outside,        // a cause is still present (a joint outside its limits, a reply missing, ...)
 };
 
 // Verdict of the action watchdog for this cycle (see watchdogs.hpp).
@@ -60,8 +60,7 @@ class ModeMachine {
   void homing_done_rt(EventList& events);
 
   // A validated command. `reset_check` is the controller's verdict on the measured state (only
-  // reset_fault uses it): Inside -> IDLE; WorkspaceOnly -> RECOVERING when workspace is the only
-  // latched fault (any other latched cause needs the operator: refused); Outside -> refused.
+  // reset_fault uses it): Inside -> IDLE; WorkspaceOnly -> RECOVERING; Outside -> refused.
   // shutdown is refused while RUNNING (hold first).
   CommandResult command_rt(Verb verb, int64_t session_id, ResetCheck reset_check,
                            EventList& events);
@@ -80,7 +79,8 @@ class ModeMachine {
   // call if an action was never fresh for the whole safe-idle timeout).
   void action_age_rt(ActionAge age, EventList& events);
 
-  // Latches FAULT with `event.code` (any mode). Re-faulting adds the cause to fault_bits.
+  // Latches FAULT with `event.code` (any mode). Re-faulting adds the cause to fault_bits and,
+  // when the cause is new, reports it too (an event FAULT -> FAULT): every cause is named.
   void fault_rt(const Event& cause, EventList& events);
 
  private:

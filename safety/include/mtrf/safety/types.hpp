@@ -15,7 +15,7 @@ enum class Mode : int8_t {
   Running = 2,     // following host actions
   Hold = 3,        // no valid action for the hold timeout: stopped, holding the last target
   SafeIdle = 4,    // no valid action for the safe-idle timeout: low gains, session ended
-  Fault = 5,       // latched: damping only, until reset_fault with the state inside limits
+  Fault = 5,       // latched: a controlled stop (or damping, see StopKind), until reset_fault
   Recovering = 6,  // reset_fault of a workspace-only FAULT: a slow move home, actions refused
 };
 
@@ -42,6 +42,15 @@ enum class FaultCode : int16_t {
 inline constexpr int kFaultCodeCount = 18;  // codes 0..17; bit k of fault_bits is code k
 
 enum class Reaction : int8_t { None = 0, Clamp = 1, Hold = 2, SafeIdle = 3, Fault = 4 };
+
+// How FAULT stops the robot for a cause (docs/safety.md "Stop categories"). Hold: the sensors
+// and the drives are trusted, so the joints brake to the limiter's stopping point and hold it
+// with gravity feed-forward (a controlled stop). Damp: the measurement or a drive cannot be
+// trusted (encoder, driver, temperature, bus), so the controller commands damping only, which
+// acts on the motors' own velocity estimate. Once any latched cause damps, FAULT damps until
+// reset.
+enum class StopKind : int8_t { Hold, Damp };
+StopKind stop_kind(FaultCode code);
 
 const char* to_string(Mode mode);
 const char* to_string(FaultCode code);  // stable snake_case names, as in docs/safety.md

@@ -1,0 +1,57 @@
+#pragma once
+// The host's fault policy (host_learner/config/fault_policy.yaml, docs/safety.md "The host's
+// fault policy"): which FAULTs `train` resets by itself, with a budget of resets per window and
+// a back-off before each. A FAULT with any latched cause outside the reset list stops the run
+// (with what a person must do); so does one more FAULT once the budget is spent.
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <string>
+
+namespace mtrf::host {
+
+class FamilyConfig;
+
+struct FaultVerdict {
+  bool reset = false;
+  std::string why;  // when not reset: the code(s) and what a person must do
+};
+
+class FaultPolicy {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  // Reads and validates the file; throws FamilyError listing every problem ("<file>: <key> =
+  // <value>: <rule>").
+  static FaultPolicy load(const std::string& path);
+  // Same from YAML text; source_name stands for the file in messages.
+  static FaultPolicy from_string(const std::string& text, const std::string& source_name);
+  // Resets nothing: every FAULT stops the run (`train --stop-on-fault`).
+  static FaultPolicy stop_always();
+
+  // The verdict on a FAULT with these latched bits (controller_status_t.fault_bits) whose
+  // motor_fault events carried these motor bits (docs/can_protocol.md §7), or-ed together.
+  FaultVerdict judge(int64_t fault_bits, uint8_t motor_bits) const;
+  // Records a reset at `now`; false (nothing recorded) when the budget is spent.
+  bool spend(Clock::time_point now);
+  // How long to wait before the first reset_fault of a FAULT at `now`.
+  std::chrono::milliseconds delay(Clock::time_point now) const;
+
+  const std::string& source() const { return source_; }
+  int budget_resets() const { return budget_resets_; }
+
+ private:
+  static FaultPolicy read(FamilyConfig& c);
+  int resets_in_window(Clock::time_point now) const;
+
+  std::string source_;
+  uint64_t reset_mask_ = 0;            // bit k: code k is reset
+  bool motor_command_timeout_ = false;  // motor_fault with only COMMAND_TIMEOUT / DISABLED bits
+  int budget_resets_ = 0;
+  double window_s_ = 3600.0;
+  double first_s_ = 1.0, max_s_ = 60.0;
+  std::deque<Clock::time_point> resets_;  // within the last window
+};
+
+}  // namespace mtrf::host

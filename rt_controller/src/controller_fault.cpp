@@ -1,0 +1,97 @@
+// The controller in FAULT (docs/safety.md "Stop categories", "Leaving FAULT"): how it stops for
+// each cause, how motors that latched a command timeout come back into the hold, and when
+// reset_fault is accepted.
+
+#include <algorithm>
+#include <cmath>
+
+#include "mtrf/rt_controller/controller.hpp"
+
+namespace mtrf::rt {
+
+void Controller::fault_rt(const safety::Event& e) {
+  if (e.code == safety::FaultCode::MotorFault) {
+    // A motor's own fault is the drive's word: a timeout or a disabled output stage leaves it
+    // trusted (the hold re-enables it); any other bit (driver, encoder, temperature, supply)
+    // does not. Its bits stay latched in the motor after the cause has gone, until the reset's
+    // ENABLE clears them (which fails, and faults again, while the cause persists): they are
+    // no present cause for the reset check.
+    const auto bits = static_cast<uint8_t>(e.measured);
+    if ((bits & kBadMotorBits & ~kRecoverableMotorBits) != 0) fault_damping_ = true;
+    // The host's fault policy judges a motor_fault by its bits: a bit that joins a FAULT
+    // already latched for a motor is reported as well.
+    const bool latched = modes_.mode() == safety::Mode::Fault &&
+                         (modes_.fault_bits() & safety::fault_bit(e.code)) != 0;
+    if (latched && (bits & ~fault_motor_bits_) != 0) {
+      safety::Event more = e;
+      more.reaction = safety::Reaction::Fault;
+      more.mode_before = safety::Mode::Fault;
+      more.mode_after = safety::Mode::Fault;
+      events_.push_rt(more);
+    }
+    fault_motor_bits_ |= bits;
+  } else {
+    cause_present_ = true;
+    if (safety::stop_kind(e.code) == safety::StopKind::Damp) fault_damping_ = true;
+  }
+  modes_.fault_rt(e, events_);
+}
+
+void Controller::follow_measured_rt(std::size_t j) {
+  lim_in_.current_position[j] = q_[j];
+  lim_in_.current_velocity[j] = 0.0;
+  lim_in_.current_acceleration[j] = 0.0;
+  lim_out_.new_position[j] = q_[j];
+  lim_out_.new_velocity[j] = 0.0;
+  lim_out_.new_acceleration[j] = 0.0;
+  hold_target_[j] = q_[j];
+}
+
+void Controller::hold_in_fault_rt() {
+  // A joint whose motor does not apply commands (latched, off) may move; its setpoint follows
+  // it, so that once the motor is back it holds where it is instead of jumping to where it was.
+  bool replan = false;
+  for (std::size_t j = 0; j < n_; ++j) {
+    if ((motor_faults_[j] & kBadMotorBits) != 0) {
+      follow_measured_rt(j);
+      replan = true;
+    }
+  }
+  if (replan) limiter_.reset();
+}
+
+void Controller::clear_motor_latches_rt() {
+  // Only on a healthy bus (every joint answered this cycle) and only for the recoverable bits
+  // (any other latched bit makes FAULT damp and never gets here). ENABLE for an output stage
+  // that is off (it holds zero torque until this cycle's command, 1 ms); CLEAR_FAULTS keeps
+  // the others applying their commands.
+  constexpr int64_t kEveryCycles = 10;  // the replies to a request come back within a cycle
+  if (++fault_cycles_ % kEveryCycles != 0) return;
+  bool latched = false, off = false;
+  for (std::size_t j = 0; j < n_; ++j) {
+    if (!replied_[j]) return;
+    latched = latched || (motor_faults_[j] & kBadMotorBits) != 0;
+    off = off || (motor_faults_[j] & hw::protocol::fault::kDisabled) != 0;
+  }
+  if (!latched) return;
+  bus_->broadcast_rt(off ? hw::protocol::Verb::kEnable : hw::protocol::Verb::kClearFaults);
+}
+
+safety::ResetCheck Controller::reset_check_rt() const {
+  // Every latched cause has gone: no fault was raised this cycle (a motor's latched bits aside:
+  // the reset's ENABLE clears them), fresh replies from every joint, every joint inside its
+  // hard limits. Then inside the box: IDLE; outside and still: RECOVERING.
+  if (startup_ == Startup::Listening || cause_present_) return safety::ResetCheck::Outside;
+  bool inside = hard_.inside_rt(q_.data(), qd_.data(), temperature_.data());
+  for (std::size_t j = 0; j < n_ && inside; ++j) inside = replied_[j];
+  if (!inside) return safety::ResetCheck::Outside;
+  if (!workspace_ || !ee_valid_ || workspace_->contains_rt(ee_m_, config_.workspace_fault_margin_m))
+    return safety::ResetCheck::Inside;
+  for (std::size_t j = 0; j < n_; ++j) {
+    if (!(std::abs(qd_[j]) <= config_.recovery_start_velocity_max_rad_s))
+      return safety::ResetCheck::Outside;  // still moving: reset_fault once still
+  }
+  return safety::ResetCheck::WorkspaceOnly;
+}
+
+}  // namespace mtrf::rt
