@@ -180,10 +180,23 @@ void Controller::begin_enabling_rt() {
 bool Controller::step_startup_rt() {
   switch (startup_) {
     case Startup::Listening: {
-      // Protocol §8: listen with zero commands until every joint answered, then enable.
-      bool all_seen = true;
-      for (std::size_t j = 0; j < n_; ++j) all_seen = all_seen && ever_replied_[j];
-      if (all_seen && ++startup_cycles_ >= config_.startup_listen_cycles) begin_enabling_rt();
+      // Protocol §8: listen with zero commands until every joint answered, then enable; a
+      // joint that never answers faults, named, after the listen timeout.
+      int silent = -1;
+      for (std::size_t j = 0; j < n_ && silent < 0; ++j)
+        if (!ever_replied_[j]) silent = static_cast<int>(j);
+      ++listen_cycles_;
+      if (silent < 0 && ++startup_cycles_ >= config_.startup_listen_cycles) {
+        begin_enabling_rt();
+      } else if (silent >= 0 && listen_cycles_ >= config_.startup_listen_timeout_cycles) {
+        safety::Event e;
+        e.code = safety::FaultCode::ReplyTimeout;
+        e.joint = silent;
+        e.measured = static_cast<double>(listen_cycles_);
+        e.limit = config_.startup_listen_timeout_cycles;
+        fault_rt(e);
+        startup_ = Startup::Failed;
+      }
       return true;
     }
     case Startup::Enabling: {

@@ -102,6 +102,39 @@ TEST(ControllerStartup, WaitsForACleanReplyAfterTheEnableAckNotForTheAckAlone) {
   EXPECT_EQ(rig.state().fault_bits, 0U);
 }
 
+// Fault: the motors of one bus never answer at start-up (unpowered, or unplugged). Expected:
+// INIT does not wait forever: FAULT reply_timeout naming the first of those joints when
+// startup_listen_timeout_cycles (5000 cycles = 5 s) have passed, with zero commands all along;
+// reset_fault is refused while they stay silent; once they answer, reset_fault goes through
+// ENABLE and homing to IDLE.
+TEST(ControllerStartup, FaultsNamingAMotorThatNeverAnswers) {
+  LoopbackRig rig;
+  rig.silent_bus = 1;
+  int kJoint = static_cast<int>(rig.n);
+  for (const auto& g : rig.layout.buses[1].groups)
+    for (uint16_t j : g.joints) kJoint = std::min(kJoint, static_cast<int>(j));
+  int faulted_at = -1;
+  for (int i = 1; i <= 6000 && faulted_at < 0; ++i) {
+    rig.cycle();
+    ASSERT_FALSE(any_torque_commanded(rig.state(), rig.n)) << "a command before every joint answered";
+    if (rig.mode() == Mode::Fault) faulted_at = i;
+  }
+  ASSERT_GT(faulted_at, 0) << "INIT waited forever";
+  EXPECT_EQ(faulted_at, rig.config.startup_listen_timeout_cycles);
+  const auto events = rig.events();
+  const auto e = std::find_if(events.begin(), events.end(),
+                              [](const auto& x) { return x.code == FaultCode::ReplyTimeout; });
+  ASSERT_NE(e, events.end());
+  EXPECT_EQ(e->joint, kJoint);
+  rig.command(Verb::ResetFault, 0);
+  rig.run_for(0.1);
+  EXPECT_EQ(rig.mode(), Mode::Fault) << "reset while the motor is still silent";
+  rig.silent_bus = -1;
+  rig.run_for(0.01);
+  rig.command(Verb::ResetFault, 0);
+  EXPECT_GT(rig.run_until([&] { return rig.mode() == Mode::Idle; }, 30.0), 0.0);
+}
+
 // The rig's motors re-made (a power cycle of every drive), joint `hot` with an over-temperature
 // limit below ambient: its ENABLE fails (FAULT_PERSISTS) and its replies carry the fault.
 void remake_firmware(LoopbackRig& rig, int hot) {

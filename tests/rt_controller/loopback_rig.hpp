@@ -97,6 +97,12 @@ class LoopbackRig {
     }
     firmware->heat_rt(tau.data(), config.period_s);
     if (replying && !frames_lost) firmware->reply_rt(q.data(), qd.data(), tau.data(), false);
+    if (silent_bus >= 0) {  // its replies never reach the controller
+      hw::Frame lost;
+      while (owned[2 * static_cast<std::size_t>(silent_bus)]->receive_rt(lost) ==
+             hw::RxResult::kFrame) {
+      }
+    }
   }
   void run_for(double seconds) {
     const auto cycles = static_cast<int64_t>(std::llround(seconds / config.period_s));
@@ -167,6 +173,7 @@ class LoopbackRig {
   int64_t last_step_ns = 0;  // duration of the last controller step_rt()
   bool replying = true;      // false: the motors go silent
   bool frames_lost = false;  // true: every frame on the buses is lost, both ways
+  int silent_bus = -1;       // >= 0: the motors on this bus never answer
   int64_t now_ns = 1'000'000'000;
 };
 

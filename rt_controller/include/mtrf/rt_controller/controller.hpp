@@ -75,6 +75,9 @@ struct ControllerConfig {
   double homed_tolerance_rad = 0.01;    // INIT -> IDLE once every joint is this close to home
   double homed_tolerance_rad_s = 0.05;  // ... and this slow
   int startup_listen_cycles = 5;        // cycles of zero commands before ENABLE (protocol §8)
+  // Longest wait for every joint's first reply, then FAULT (reply_timeout naming the first
+  // joint that never answered) instead of waiting forever.
+  int startup_listen_timeout_cycles = 5000;
   // After ENABLE: longest wait for every joint's acknowledgement and a clean reply after it,
   // then FAULT (motor_fault with the reply's bits, or reply_timeout when nothing came).
   int startup_enable_timeout_cycles = 1000;
@@ -204,6 +207,7 @@ class Controller {
 
   Startup startup_ = Startup::Listening;
   int startup_cycles_ = 0;
+  int64_t listen_cycles_ = 0;  // cycles spent listening for the first replies
   safety::Mode last_mode_ = safety::Mode::Init;
 
   std::vector<hw::JointReply> replies_;
