@@ -264,8 +264,8 @@ void Controller::apply_commands_rt(int64_t now_ns) {
     const bool starting =
         request_.verb == safety::Verb::StartSession || request_.verb == safety::Verb::Resume;
     const safety::CommandResult r =
-        starting && startup_ != Startup::Running
-            ? safety::CommandResult::RefusedMode  // motors not enabled yet
+        starting && (startup_ != Startup::Running || stopping_)
+            ? safety::CommandResult::RefusedMode  // motors not enabled yet, or stopping
             : modes_.command_rt(request_.verb, request_.session_id, check, events_);
     last_command_result_ = static_cast<int64_t>(r);
     if (r != safety::CommandResult::Accepted) {
@@ -349,14 +349,24 @@ void Controller::choose_limiter_target_rt() {
   }
   if (startup_ != Startup::Running || (mode == safety::Mode::Fault && fault_damping_)) return;
   if (mode == safety::Mode::Fault) hold_in_fault_rt();
+  if (stopping_ && !stop_braking_) {
+    // The controlled stop: brake from wherever the setpoint is, as HOLD does.
+    if (is_error(limiter_.stopping_positions_rt(lim_in_, hold_target_)) ||
+        soft_.clamp_rt(hold_target_.data(), mode, events_) < 0) {
+      std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), hold_target_.begin());
+    }
+    set_limiter_scale_rt(1.0);
+    stop_braking_ = true;
+  }
 
   for (std::size_t j = 0; j < n_; ++j) {
     // RECOVERING brings the arm home (the box is the arm's) and holds the hand where the reset
     // found it: fingers driven home against contact that let go would snap. A robot without an
     // arm (the gantry pincer) brings every joint home.
     const bool homing =
-        mode == safety::Mode::Init ||
-        (mode == safety::Mode::Recovering && (config_.joints[j].arm || !has_arm_joints_));
+        !stopping_ &&
+        (mode == safety::Mode::Init ||
+         (mode == safety::Mode::Recovering && (config_.joints[j].arm || !has_arm_joints_)));
     lim_in_.target_position[j] = mode == safety::Mode::Running ? action_target_[j]
                                  : homing                      ? config_.joints[j].home_rad
                                                                : hold_target_[j];
@@ -374,8 +384,8 @@ void Controller::choose_limiter_target_rt() {
   lim_in_.current_velocity = lim_out_.new_velocity;
   lim_in_.current_acceleration = lim_out_.new_acceleration;
 
-  if (mode == safety::Mode::Recovering) step_recovery_rt(r);
-  if (mode == safety::Mode::Init && r == LimiterResult::Finished) {
+  if (mode == safety::Mode::Recovering && !stopping_) step_recovery_rt(r);
+  if (mode == safety::Mode::Init && !stopping_ && r == LimiterResult::Finished) {
     bool home = true;
     for (std::size_t j = 0; j < n_ && home; ++j) {
       home = std::abs(q_[j] - config_.joints[j].home_rad) <= config_.homed_tolerance_rad &&
@@ -455,6 +465,26 @@ void Controller::compute_torques_rt() {
   }
 }
 
+void Controller::begin_stop_rt() noexcept {
+  stopping_ = true;
+}
+
+bool Controller::stopped_rt() const noexcept {
+  if (startup_ != Startup::Running) return true;  // nothing enabled: nothing to stop
+  // Motors that do not answer (the bus or the sim gone) cannot be held: nothing to wait for.
+  if (reply_watchdog_.worst_joint() >= 0 &&
+      reply_watchdog_.missing_cycles(reply_watchdog_.worst_joint()) >= config_.reply_missing_cycles)
+    return true;
+  for (std::size_t j = 0; j < n_; ++j) {
+    if (!(std::abs(qd_[j]) <= config_.homed_tolerance_rad_s)) return false;
+    // The setpoint at rest too, unless FAULT damps (the setpoint follows the measurement).
+    if (!(modes_.mode() == safety::Mode::Fault && fault_damping_) &&
+        lim_out_.new_velocity[j] != 0.0)
+      return false;
+  }
+  return true;
+}
+
 void Controller::flush_events_rt() {
   for (const safety::Event& e : events_) channels_->events.push(e);
   events_.clear_rt();
@@ -466,6 +496,9 @@ void Controller::step_rt(int64_t now_ns, int64_t lateness_ns) noexcept {
   update_model_rt();
   apply_commands_rt(now_ns);
   apply_targets_rt(now_ns);
+  if (stopping_ && modes_.mode() == safety::Mode::Running)
+    modes_.command_rt(safety::Verb::Hold, modes_.session_id(), safety::ResetCheck::Outside,
+                      events_);
   choose_limiter_target_rt();
   compute_torques_rt();
   bus_->write_rt(commands_);

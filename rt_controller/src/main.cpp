@@ -128,7 +128,9 @@ int run(int argc, char** argv) {
   const mtrf::rt::LoopResult r =
       lockstep ? mtrf::rt::run_lockstep(d, controller, comms, *channels, joint_bus, options, g_stop)
                : mtrf::rt::run_realtime(d, controller, comms, *channels, options, g_stop);
-  // Soft stop (protocol §8): every motor to DISABLED (zero torque) before the process exits.
+  // The loops end with a controlled stop (docs/safety.md "Stopping the controller"); then
+  // (protocol §8) every motor to DISABLED (zero torque) before the process exits.
+  const bool at_rest = controller.stopped_rt();
   joint_bus.broadcast_rt(mtrf::hw::protocol::Verb::kDisable);
   for (std::size_t b = 0; b < joint_bus.bus_count(); ++b) joint_bus.bus(b).flush_rt();
   std::string faults;
@@ -138,10 +140,11 @@ int run(int argc, char** argv) {
                 mtrf::safety::to_string(static_cast<mtrf::safety::FaultCode>(code));
     }
   }
-  std::fprintf(stderr, "rt_controller: %s; stopped after %lld cycles in mode %s%s%s\n",
+  std::fprintf(stderr, "rt_controller: %s; stopped after %lld cycles in mode %s%s%s, %s\n",
                r.message.c_str(), static_cast<long long>(r.cycles),
                mtrf::safety::to_string(controller.mode()),
-               faults.empty() ? "" : ", faults: ", faults.c_str());
+               faults.empty() ? "" : ", faults: ", faults.c_str(),
+               at_rest ? "the robot at rest" : "the robot not at rest (the stop's time limit)");
   // A shutdown command is not a clean exit: the unit's Restart=on-failure brings the controller
   // back (docs/safety.md "Modes").
   if (r.exit_code == 0 && controller.last_state().shutdown_requested) return 5;

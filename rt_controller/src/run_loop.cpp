@@ -13,6 +13,35 @@ float us(int64_t ns) {
   return static_cast<float>(static_cast<double>(ns) / 1000.0);
 }
 
+// The end of a loop (SIGTERM, or a shutdown the controller accepted): a controlled stop first,
+// then the loop ends and the caller disables the motors. Done once the robot is at rest, or
+// after kMaxStop_s of braking (control time, and wall time: a lockstep sim may have gone)
+// whatever it does. One clock read per cycle once stopping, none before.
+class ControlledStop {
+ public:
+  explicit ControlledStop(int control_hz)
+      : max_cycles_(static_cast<int64_t>(kMaxStop_s * control_hz)) {}
+  bool done_rt(Controller& controller, bool stop_requested) {
+    if (!stopping_ && (stop_requested || controller.last_state().shutdown_requested)) {
+      stopping_ = true;
+      started_ = std::chrono::steady_clock::now();
+      controller.begin_stop_rt();
+      return false;  // at least one cycle of braking
+    }
+    if (!stopping_) return false;
+    const bool late = std::chrono::steady_clock::now() - started_ >
+                      std::chrono::duration<double>(kMaxStop_s);
+    return controller.stopped_rt() || ++cycles_ > max_cycles_ || late;
+  }
+
+ private:
+  static constexpr double kMaxStop_s = 2.0;
+  int64_t max_cycles_;
+  int64_t cycles_ = 0;
+  bool stopping_ = false;
+  std::chrono::steady_clock::time_point started_{};
+};
+
 }  // namespace
 
 LoopResult run_realtime(const robot::Description& d, Controller& controller, Comms& comms,
@@ -37,9 +66,10 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
     DeadlineClock clock(period_ns);
     int64_t previous_wake = clock.next_deadline_ns() - period_ns;
     int64_t lateness = 0;
-    while (
-        !stop.load(std::memory_order_relaxed) &&
-        (options.max_cycles < 0 || cycles.load(std::memory_order_relaxed) < options.max_cycles)) {
+    ControlledStop ending(d.rates.control_hz);
+    while (options.max_cycles < 0 ||
+           cycles.load(std::memory_order_relaxed) < options.max_cycles) {
+      if (ending.done_rt(controller, stop.load(std::memory_order_relaxed))) break;
       const DeadlineClock::Tick tick = clock.wait_rt();
       controller.step_rt(tick.wake_ns, lateness);
       const int64_t end = monotonic_now_ns();
@@ -53,7 +83,6 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
       s.skipped_periods = tick.skipped_periods;
       channels.samples.push(s);
       previous_wake = tick.wake_ns;
-      if (controller.last_state().shutdown_requested) break;
     }
     rt_done = true;
   });
@@ -105,8 +134,9 @@ LoopResult run_lockstep(const robot::Description& d, Controller& controller, Com
   int64_t now = 0;  // virtual time
   int64_t lost_peer_waits = 0;
   bool idle_waited = false;  // the current IDLE period's first policy step has waited
-  while (!stop.load(std::memory_order_relaxed) &&
-         (options.max_cycles < 0 || result.cycles < options.max_cycles)) {
+  ControlledStop ending(d.rates.control_hz);
+  while (options.max_cycles < 0 || result.cycles < options.max_cycles) {
+    if (ending.done_rt(controller, stop.load(std::memory_order_relaxed))) break;
     const auto t0 = std::chrono::steady_clock::now();
     controller.step_rt(now, 0);
     ++result.cycles;
@@ -156,7 +186,6 @@ LoopResult run_lockstep(const robot::Description& d, Controller& controller, Com
       }
       comms.drain_inbound(now);
     }
-    if (controller.last_state().shutdown_requested) break;
     now += period_ns;
   }
   result.message = "lockstep: " + std::to_string(result.cycles) + " cycles, " +

@@ -289,5 +289,48 @@ TEST(SimInTheLoop, ShutdownIsRefusedWhileRunningAndExitsNonZeroOnceHeld) {
   EXPECT_EQ(ctrl.wait_exit(2s), 5) << ctrl.log();
 }
 
+// SIGTERM to a RUNNING controller (systemd stop, an operator's kill). Expected (docs/safety.md
+// "Stopping the controller"): a controlled stop, not a drop: CTRL_STATUS shows HOLD, and the
+// process exits 0 within 5 s saying it stopped in HOLD with the robot at rest (every
+// |qd| <= 0.05 rad/s, the setpoint still); only then the motors are disabled.
+TEST(SimInTheLoop, SigtermWhileRunningHoldsThenExits) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr)
+    GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
+  const std::string root = MTRF_SOURCE_DIR;
+  const std::string robot = root + "/config/robots/pincer.yaml";
+  const robot::Description d = robot::load_description(robot);
+  std::vector<double> targets;
+  for (const robot::Joint& j : d.joints) targets.push_back(j.home_rad);
+  targets[0] += 1.0;  // the x drive moves 5 cm: it is moving when the signal comes
+  Host host(d);
+  LockstepPair stack(robot, root + "/models/scenes/pincer_drawer.xml", "sigterm");
+  testing::Process& ctrl = stack.ctrl;
+  ASSERT_TRUE(host.spin_until(
+      [&] { return host.status && host.status->mode == controller_status_t::MODE_IDLE; }, 30s))
+      << ctrl.log();
+  host.command(command_t::VERB_START_SESSION, 1);
+  int64_t answered = -1;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(host.spin_until(
+        [&] {
+          return host.obs && host.obs->step > answered &&
+                 host.obs->mode == controller_status_t::MODE_RUNNING;
+        },
+        10s))
+        << ctrl.log();
+    answered = host.obs->step;
+    host.act(*host.obs, targets, 1);
+  }
+  ctrl.signal(SIGTERM);
+  EXPECT_TRUE(host.spin_until(
+      [&] { return host.status && host.status->mode == controller_status_t::MODE_HOLD; }, 5s))
+      << ctrl.log();
+  EXPECT_EQ(ctrl.wait_exit(5s), 0) << ctrl.log();
+  EXPECT_NE(ctrl.log().find("in mode HOLD"), std::string::npos) << ctrl.log();
+  EXPECT_NE(ctrl.log().find("at rest"), std::string::npos)
+      << "the stop ended by its time limit, not with the robot at rest\n"
+      << ctrl.log();
+}
+
 }  // namespace
 }  // namespace mtrf

@@ -410,6 +410,29 @@ TEST_F(RunningController, AnEncoderSpikeFaultDampsOnly) {
   }
 }
 
+// The controlled stop before the process ends (SIGTERM, shutdown; docs/safety.md "Stopping the
+// controller"), while joint 0 moves toward a target 0.5 rad away. Expected: RUNNING goes to
+// HOLD at once, resume is refused, the joints brake within the limiter's limits and the robot is
+// at rest (stopped_rt: every |qd| <= 0.05 rad/s and the setpoint still) within 1 s, short of the
+// target.
+TEST_F(RunningController, AControlledStopHoldsThenReportsTheRobotAtRest) {
+  std::vector<double> target = rig.home();
+  target[0] += 0.5;
+  rig.target(target, 1, seq++);
+  rig.run_for(0.1);
+  ASSERT_GT(std::abs(rig.qd[0]), 0.1);
+  rig.controller->begin_stop_rt();
+  rig.cycle();
+  EXPECT_EQ(rig.mode(), Mode::Hold);
+  EXPECT_FALSE(rig.controller->stopped_rt());
+  rig.command(Verb::Resume, 1);
+  const double at_rest_s = rig.run_until([&] { return rig.controller->stopped_rt(); }, 1.0);
+  ASSERT_GT(at_rest_s, 0.0) << "not at rest within 1 s";
+  EXPECT_EQ(rig.mode(), Mode::Hold) << "resume is refused while stopping";
+  EXPECT_LT(rig.q[0], target[0] - 0.1);
+  for (std::size_t j = 0; j < rig.n; ++j) EXPECT_LE(std::abs(rig.qd[j]), 0.05);
+}
+
 TEST_F(RunningController, ResetFaultReseedsFromTheMeasuredStateSoNothingJumps) {
   rig.command(Verb::Estop, 0);
   rig.cycle();

@@ -158,6 +158,13 @@ class Controller {
   // The loop that calls it pushes the cycle's timing to channels.samples.
   void step_rt(int64_t now_ns, int64_t lateness_ns) noexcept;
 
+  // A controlled stop before the process ends (SIGTERM, shutdown; docs/safety.md "Stopping the
+  // controller"): RUNNING goes to HOLD, and every mode that moves the joints brakes them to the
+  // limiter's stopping point and holds there; stopped_rt() says when the robot is at rest, so
+  // that the loop may disable the motors.
+  void begin_stop_rt() noexcept;
+  bool stopped_rt() const noexcept;
+
   safety::Mode mode() const { return modes_.mode(); }
   const StateSnapshot& last_state() const { return state_; }
 
@@ -226,6 +233,8 @@ class Controller {
   bool ee_valid_ = false;
   int64_t recovery_cycles_ = 0;  // cycles of RECOVERING with the motors enabled
   bool has_arm_joints_ = false;  // RECOVERING homes the arm; without one, every joint
+  bool stopping_ = false;        // begin_stop_rt() was called
+  bool stop_braking_ = false;    // ... and hold_target_ is its stopping point
   // FAULT: a latched cause damps (StopKind::Damp) until reset; else FAULT holds.
   bool fault_damping_ = false;
   uint8_t fault_motor_bits_ = 0;  // the motor bits of this FAULT's motor_fault events, or-ed
