@@ -178,9 +178,26 @@ TEST_F(PincerFamilyTest, FillDrawerPaysThePucksWayRoundTheDrawersFrontNotThrough
   EXPECT_NEAR(fill_reward(kCx - 0.1, mouth_y - 0.01), -10.0 * (std::hypot(0.1, 0.01) + in), 1e-12);
 }
 
-// pull_open: -10 |g - handle| - 1 |opening - wanted| + 50 open + 5 [open > 8 cm].
+// pull_open: -10 approach(g, handle) - 1 |opening - wanted| + 50 open + 5 [open > 8 cm].
 TEST_F(PincerFamilyTest, PullOpenPaysReachingTheHandleClosingOnItAndOpening) {
   const int p = task("pull_open");
+  // In the lane behind the post, 3 cm behind it, open: straight to it.
+  EXPECT_NEAR(family_->reward(p, at({0, 0}, {kHandleX, kHandleY - 0.03}, 0.8, 0.0)), -0.3, 1e-12);
+  // Beside the post, 5 cm left of it at its height: by the point B 5 cm behind it.
+  const double back = 0.05;
+  EXPECT_NEAR(family_->reward(p, at({0, 0}, {kHandleX - 0.05, kHandleY}, 0.8, 0.0)),
+              -10.0 * (std::hypot(0.05, back) + back), 1e-12);
+  // Over the closed drawer (where fill_drawer leaves the gripper, the puck by its right wall
+  // between it and the handle): out by the mouth point M first, then to B; moving toward the
+  // handle pays nothing, moving out of the drawer pays in full.
+  const double mouth_y = kCy - 0.045 - 0.03;
+  const std::array<double, 2> g = {kCx, kCy};
+  const double via_mouth =
+      (kCy - mouth_y) + std::hypot(kHandleX - kCx, (kHandleY - back) - mouth_y) + back;
+  EXPECT_NEAR(family_->reward(p, at({0, 0}, g, 0.8, 0.0)), -10.0 * via_mouth, 1e-12);
+  const double inside = family_->reward(p, at({0, 0}, g, 0.8, 0.0));
+  EXPECT_NEAR(family_->reward(p, at({0, 0}, {kCx, kCy - 0.01}, 0.8, 0.0)) - inside, 0.1, 1e-9);
+  EXPECT_LT(family_->reward(p, at({0, 0}, {kCx + 0.01, kCy}, 0.8, 0.0)) - inside, 0.01);
   // At the closed handle, closed on it (the post stops the jaws at 0.2 rad): -0.2.
   EXPECT_NEAR(family_->reward(p, at({0, 0}, {kHandleX, kHandleY}, 0.2, 0.0)), -0.2, 1e-12);
   // The handle follows the drawer: 9 cm open, at the handle, closed on it: +4.5 + 5 - 0.2.

@@ -77,9 +77,14 @@ tasks:
     success_bonus: 5.0
   pull_open:
     enable: [gantry, jaws]
-    reach_weight: 10.0          # grasp point to the handle post
+    reach_weight: 10.0          # per metre of the grasp point's approach to the handle post
     jaws_weight: 1.0            # closed on the post when near, else open
     near_m: 0.015
+    # The approach (pincer_family.cpp): straight to the post from the lane behind it (within
+    # approach_lane_m of its x), from elsewhere by the point approach_back_m behind it, where the
+    # open jaws' fingertips are clear of it.
+    approach_back_m: 0.05
+    approach_lane_m: 0.02
     open_weight: 50.0           # per metre the drawer is open
     open_success_m: 0.08        # of the 0.10 m slide
     success_bonus: 5.0

@@ -5,7 +5,7 @@
 //   grasp        -w_reach approach(g, puck) - w_jaws |opening - wanted(|g - puck|)|
 //                + bonus [success]
 //   fill_drawer  -w_reach |g - puck| - w_puck route(puck) - w_drawer drawer_open + bonus [success]
-//   pull_open    -w_reach |g - handle| - w_jaws |opening - wanted(|g - handle|)|
+//   pull_open    -w_reach post_approach(g, handle) - w_jaws |opening - wanted(|g - handle|)|
 //                + w_open drawer_open + bonus [success]
 // with g the grasp point (xy), wanted(d) = the closed end of the opening range within near_m of
 // the object, the open end farther away (arrive open, close on it), distances in metres and the
@@ -124,6 +124,8 @@ class PincerFamily final : public TaskFamily {
     pull_w_reach_ = config.number(p + "reach_weight", 0.0, 100.0);
     pull_w_jaws_ = config.number(p + "jaws_weight", 0.0, 100.0);
     pull_near_m_ = config.number(p + "near_m", 0.0, 0.2);
+    pull_approach_back_m_ = config.number(p + "approach_back_m", 0.0, 0.2);
+    pull_approach_lane_m_ = config.number(p + "approach_lane_m", 0.0, 0.1);
     pull_w_open_ = config.number(p + "open_weight", 0.0, 1000.0);
     open_success_m_ = config.number(p + "open_success_m", 0.0, 1.0);
     pull_bonus_ = config.number(p + "success_bonus", 0.0, 1000.0);
@@ -211,7 +213,8 @@ class PincerFamily final : public TaskFamily {
                fill_w_drawer_ * std::max(0.0, s.drawer_open_m) + fill_bonus_ * bonus;
       case kPullOpen: {
         const double d = distance(grasp, handle_xy(s));
-        return -pull_w_reach_ * d - pull_w_jaws_ * std::abs(opening - wanted(d, pull_near_m_)) +
+        return -pull_w_reach_ * post_approach_m(grasp, s) -
+               pull_w_jaws_ * std::abs(opening - wanted(d, pull_near_m_)) +
                pull_w_open_ * s.drawer_open_m + pull_bonus_ * bonus;
       }
       default: break;
@@ -337,6 +340,26 @@ class PincerFamily final : public TaskFamily {
     }
     return best + side + back;
   }
+  // The grasp point's way to the handle post, which the jaws close on from behind (-y): in the
+  // lane behind the post (within approach_lane_m of its x, not more than that ahead of it)
+  // straight to it; from anywhere else by the point B approach_back_m behind it; from over the
+  // drawer (within its interior's x, behind its mouth point M: where fill_drawer leaves the
+  // gripper) out by M first, then to B. With the straight distance, a gripper over the drawer
+  // pressed toward the handle against the puck lying by the drawer's right wall, and paid.
+  double post_approach_m(Xy g, const TaskState& s) const {
+    const Xy post = handle_xy(s);
+    const double lane = pull_approach_lane_m_, back = pull_approach_back_m_;
+    if (std::abs(g[0] - post[0]) <= lane && g[1] <= post[1] + lane) return distance(g, post);
+    const Xy behind = {post[0], post[1] - back};
+    const Xy mouth = mouth_xy(s);
+    if (std::abs(g[0] - mouth[0]) <= interior_half_[0] && g[1] > mouth[1])
+      return distance(g, mouth) + distance(mouth, behind) + back;
+    return distance(g, behind) + back;
+  }
+  // M: the middle of the drawer's open front, fill_drawer's mouth_margin_m in front of it.
+  Xy mouth_xy(const TaskState& s) const {
+    return {interior_closed_[0], interior_now(s)[1] - interior_half_[1] - fill_mouth_margin_m_};
+  }
   static Xy grasp_xy(const TaskState& s) { return {s.hand_pos_m[0], s.hand_pos_m[1]}; }
   static Xy puck_xy(const TaskState& s) { return {s.obj_pos_m[0], s.obj_pos_m[1]}; }
   // The drawer slides along -y as it opens.
@@ -365,8 +388,7 @@ class PincerFamily final : public TaskFamily {
   // puck moves toward the wall's end: against the wall, only moving along it pays.
   double route_m(const TaskState& s) const {
     const Xy puck = puck_xy(s);
-    const Xy mouth = {interior_closed_[0],
-                      interior_now(s)[1] - interior_half_[1] - fill_mouth_margin_m_};
+    const Xy mouth = mouth_xy(s);
     if (puck_in_interior(s, s.drawer_open_m) ||
         (std::abs(puck[0] - mouth[0]) <= fill_lane_half_width_m_ && puck[1] >= mouth[1])) {
       return distance(puck, interior_closed_);
@@ -393,6 +415,7 @@ class PincerFamily final : public TaskFamily {
   double fill_w_reach_ = 0, fill_w_puck_ = 0, fill_w_drawer_ = 0, fill_lane_half_width_m_ = 0;
   double fill_mouth_margin_m_ = 0, closed_tolerance_m_ = 0, fill_bonus_ = 0;
   double pull_w_reach_ = 0, pull_w_jaws_ = 0, pull_near_m_ = 0, pull_w_open_ = 0;
+  double pull_approach_back_m_ = 0, pull_approach_lane_m_ = 0;
   double open_success_m_ = 0, pull_bonus_ = 0;
   std::vector<ActionBox> boxes_;
 };
