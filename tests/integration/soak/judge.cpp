@@ -259,10 +259,12 @@ Judgement judge(const std::vector<PlannedFault>& plan, const robot::Description&
           bool left_fault = false;  // out of FAULT while the cause was active
           for (std::size_t i = at; i < s.size() && s[i].utime <= cause_end; ++i)
             left_fault = left_fault || s[i].mode != C::MODE_FAULT;
-          if (hit == s.size() && before.mode == C::MODE_FAULT && !left_fault) {
-            // Injected while an earlier FAULT held the robot in damping, and over before it was
-            // reset: it could change nothing (a FAULT re-seeds the spike history every cycle,
-            // docs/training.md), and the reaction it asks for was already in place.
+          // Injected while an earlier FAULT held the robot, and over before it was reset: the
+          // reaction it asks for was already in place. Not for an encoder spike: the
+          // plausibility check stays armed in FAULT (docs/safety.md "Leaving FAULT") and must
+          // latch it.
+          if (hit == s.size() && before.mode == C::MODE_FAULT && !left_fault &&
+              f.kind != "encoder_spike") {
             v.masked = true;
             hit = at - 1;
             v.reaction_ms = 0;

@@ -211,16 +211,28 @@ TEST_F(Judge, AReactionFirstSeenAfterASecondsLongStatusGapCountsWhenNothingContr
 }
 
 TEST_F(Judge, AFaultInjectedAndOverDuringAnEarlierFaultIsMaskedNotMissed) {
-  // An unplanned reply_timeout at 19.6 s, reset at 21 s: the spike (20.0-20.2 s) came and went
-  // while the controller was in FAULT (damping only): masked, ok once recovered.
+  // An unplanned reply_timeout at 19.6 s, reset at 21 s: a 12 ms frame delay (20.0 s) came and
+  // went while the controller was in FAULT: masked, ok once recovered.
   status(0, 19.6, C::MODE_RUNNING, 0, 5);
   status(19.6, 21, C::MODE_FAULT, bit(10), 5);
   status(21, 21.2, C::MODE_IDLE);
   status(21.2, 30, C::MODE_RUNNING, 0, 6);
-  auto j = judge({{"encoder_spike", 20.0, 0.2, 0.1, "wrist"}}, d, t);
+  auto j = judge({{"frame_delay", 20.0, 0.2, 0.012, "fingers12"}}, d, t);
   EXPECT_TRUE(j.faults[0].ok) << j.faults[0].observed;
   EXPECT_TRUE(j.faults[0].masked);
   ASSERT_EQ(j.unplanned.size(), 1U);
+  // An encoder spike in the same FAULT is no excuse: the check stays armed in FAULT, and the
+  // spike not latched is missed; latched (encoder_spike joins the FAULT), it is right.
+  j = judge({{"encoder_spike", 20.0, 0.2, 0.1, "wrist"}}, d, t);
+  EXPECT_FALSE(j.faults[0].ok) << j.faults[0].observed;
+  t.status.clear();
+  status(0, 19.6, C::MODE_RUNNING, 0, 5);
+  status(19.6, 20.0, C::MODE_FAULT, bit(10), 5);
+  status(20.0, 21, C::MODE_FAULT, bit(10) | bit(17), 5);
+  status(21, 21.2, C::MODE_IDLE);
+  status(21.2, 30, C::MODE_RUNNING, 0, 6);
+  j = judge({{"encoder_spike", 20.0, 0.2, 0.1, "wrist"}}, d, t);
+  EXPECT_TRUE(j.faults[0].ok) << j.faults[0].observed;
   // Reset at 20.1 s, while the spike is still injected, and no encoder_spike after: missed.
   t.status.clear();
   status(0, 19.6, C::MODE_RUNNING, 0, 5);
