@@ -112,15 +112,19 @@ void Controller::set_limiter_scale_rt(double scale) {
   }
 }
 
+void Controller::follow_measured_rt(std::size_t j) {
+  lim_in_.current_position[j] = q_[j];
+  lim_in_.current_velocity[j] = 0.0;
+  lim_in_.current_acceleration[j] = 0.0;
+  lim_out_.new_position[j] = q_[j];
+  lim_out_.new_velocity[j] = 0.0;
+  lim_out_.new_acceleration[j] = 0.0;
+  hold_target_[j] = q_[j];
+}
+
 void Controller::reseed_from_measured_rt() {
   for (std::size_t j = 0; j < n_; ++j) {
-    lim_in_.current_position[j] = q_[j];
-    lim_in_.current_velocity[j] = 0.0;
-    lim_in_.current_acceleration[j] = 0.0;
-    lim_out_.new_position[j] = q_[j];
-    lim_out_.new_velocity[j] = 0.0;
-    lim_out_.new_acceleration[j] = 0.0;
-    hold_target_[j] = q_[j];
+    follow_measured_rt(j);
     action_target_[j] = q_[j];
   }
   limiter_.reset();

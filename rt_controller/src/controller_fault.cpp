@@ -37,16 +37,6 @@ void Controller::fault_rt(const safety::Event& e) {
   modes_.fault_rt(e, events_);
 }
 
-void Controller::follow_measured_rt(std::size_t j) {
-  lim_in_.current_position[j] = q_[j];
-  lim_in_.current_velocity[j] = 0.0;
-  lim_in_.current_acceleration[j] = 0.0;
-  lim_out_.new_position[j] = q_[j];
-  lim_out_.new_velocity[j] = 0.0;
-  lim_out_.new_acceleration[j] = 0.0;
-  hold_target_[j] = q_[j];
-}
-
 void Controller::hold_in_fault_rt() {
   // A joint whose motor does not apply commands (latched, off) may move; its setpoint follows
   // it, so that once the motor is back it holds where it is instead of jumping to where it was.

@@ -241,28 +241,21 @@ TEST(SimInTheLoop, PincerOpensToTheHandTargetOfItsActions) {
   EXPECT_EQ(ctrl.wait_exit(10s), 0) << ctrl.log();
 }
 
-// A shutdown command while a session runs is refused: the controller stays RUNNING and keeps
-// following the host's actions for another second of sim time (it would otherwise stop under a
-// robot in motion). Held first, the same command is accepted: the process stops within 2 s (wall
-// clock, with slack for this VM's stalls) and exits with status 5, a failure for systemd's
-// Restart=on-failure, so that a remote shutdown never leaves the robot without a controller.
-TEST(SimInTheLoop, ShutdownIsRefusedWhileRunningAndExitsNonZeroOnceHeld) {
-  if (std::getenv("MTRF_IN_NETNS") == nullptr)
-    GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
-  const std::string root = MTRF_SOURCE_DIR;
-  const std::string robot = root + "/config/robots/pincer.yaml";
-  const robot::Description d = robot::load_description(robot);
-  std::vector<double> targets;
-  for (const robot::Joint& j : d.joints) targets.push_back(j.home_rad);
-  Host host(d);
-  LockstepPair stack(robot, root + "/models/scenes/pincer_drawer.xml", "shutdown");
-  testing::Process& ctrl = stack.ctrl;
-  ASSERT_TRUE(host.spin_until(
-      [&] { return host.status && host.status->mode == controller_status_t::MODE_IDLE; }, 30s))
-      << ctrl.log();
-  host.command(command_t::VERB_START_SESSION, 1);
-  int64_t answered = -1;
-  const auto serve = [&](int steps) {
+// The 2D pincer in lockstep (sim_bridge + rt_controller), brought to IDLE; serve() answers
+// RUNNING observations of session 1 with `targets` (home unless changed).
+struct ServedPincer {
+  explicit ServedPincer(const std::string& tag)
+      : d(robot::load_description(robot_file)),
+        host(d),
+        stack(robot_file, root + "/models/scenes/pincer_drawer.xml", tag) {
+    for (const robot::Joint& j : d.joints) targets.push_back(j.home_rad);
+  }
+  bool idle() {
+    return host.spin_until(
+        [&] { return host.status && host.status->mode == controller_status_t::MODE_IDLE; }, 30s);
+  }
+  // Answers the next `steps` RUNNING observations; false if one does not come within 10 s.
+  bool serve(int steps) {
     for (int k = 0; k < steps; ++k) {
       if (!host.spin_until(
               [&] {
@@ -276,16 +269,39 @@ TEST(SimInTheLoop, ShutdownIsRefusedWhileRunningAndExitsNonZeroOnceHeld) {
       host.act(*host.obs, targets, 1);
     }
     return true;
-  };
-  ASSERT_TRUE(serve(5)) << ctrl.log();
-  host.command(command_t::VERB_SHUTDOWN, 1);
-  EXPECT_TRUE(serve(10)) << "still RUNNING a second of sim time after the refused shutdown\n"
-                         << ctrl.log();
-  host.command(command_t::VERB_HOLD, 1);
-  ASSERT_TRUE(host.spin_until(
-      [&] { return host.status && host.status->mode == controller_status_t::MODE_HOLD; }, 10s))
-      << ctrl.log();
-  host.command(command_t::VERB_SHUTDOWN, 1);
+  }
+  bool in_mode(int8_t mode, std::chrono::milliseconds timeout) {
+    return host.spin_until([&] { return host.status && host.status->mode == mode; }, timeout);
+  }
+
+  const std::string root = MTRF_SOURCE_DIR;
+  const std::string robot_file = root + "/config/robots/pincer.yaml";
+  robot::Description d;
+  Host host;
+  LockstepPair stack;
+  std::vector<double> targets;
+  int64_t answered = -1;
+};
+
+// A shutdown command while a session runs is refused: the controller stays RUNNING and keeps
+// following the host's actions for another second of sim time (it would otherwise stop under a
+// robot in motion). Held first, the same command is accepted: the process stops within 2 s (wall
+// clock, with slack for this VM's stalls) and exits with status 5, a failure for systemd's
+// Restart=on-failure, so that a remote shutdown never leaves the robot without a controller.
+TEST(SimInTheLoop, ShutdownIsRefusedWhileRunningAndExitsNonZeroOnceHeld) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr)
+    GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
+  ServedPincer p("shutdown");
+  testing::Process& ctrl = p.stack.ctrl;
+  ASSERT_TRUE(p.idle()) << ctrl.log();
+  p.host.command(command_t::VERB_START_SESSION, 1);
+  ASSERT_TRUE(p.serve(5)) << ctrl.log();
+  p.host.command(command_t::VERB_SHUTDOWN, 1);
+  EXPECT_TRUE(p.serve(10)) << "still RUNNING a second of sim time after the refused shutdown\n"
+                           << ctrl.log();
+  p.host.command(command_t::VERB_HOLD, 1);
+  ASSERT_TRUE(p.in_mode(controller_status_t::MODE_HOLD, 10s)) << ctrl.log();
+  p.host.command(command_t::VERB_SHUTDOWN, 1);
   EXPECT_EQ(ctrl.wait_exit(2s), 5) << ctrl.log();
 }
 
@@ -296,38 +312,17 @@ TEST(SimInTheLoop, ShutdownIsRefusedWhileRunningAndExitsNonZeroOnceHeld) {
 TEST(SimInTheLoop, SigtermWhileRunningHoldsThenExits) {
   if (std::getenv("MTRF_IN_NETNS") == nullptr)
     GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
-  const std::string root = MTRF_SOURCE_DIR;
-  const std::string robot = root + "/config/robots/pincer.yaml";
-  const robot::Description d = robot::load_description(robot);
-  std::vector<double> targets;
-  for (const robot::Joint& j : d.joints) targets.push_back(j.home_rad);
-  targets[0] += 1.0;  // the x drive moves 5 cm: it is moving when the signal comes
-  Host host(d);
-  LockstepPair stack(robot, root + "/models/scenes/pincer_drawer.xml", "sigterm");
-  testing::Process& ctrl = stack.ctrl;
-  ASSERT_TRUE(host.spin_until(
-      [&] { return host.status && host.status->mode == controller_status_t::MODE_IDLE; }, 30s))
-      << ctrl.log();
-  host.command(command_t::VERB_START_SESSION, 1);
-  int64_t answered = -1;
-  for (int k = 0; k < 3; ++k) {
-    ASSERT_TRUE(host.spin_until(
-        [&] {
-          return host.obs && host.obs->step > answered &&
-                 host.obs->mode == controller_status_t::MODE_RUNNING;
-        },
-        10s))
-        << ctrl.log();
-    answered = host.obs->step;
-    host.act(*host.obs, targets, 1);
-  }
+  ServedPincer p("sigterm");
+  testing::Process& ctrl = p.stack.ctrl;
+  p.targets[0] += 1.0;  // the x drive moves 5 cm: it is moving when the signal comes
+  ASSERT_TRUE(p.idle()) << ctrl.log();
+  p.host.command(command_t::VERB_START_SESSION, 1);
+  ASSERT_TRUE(p.serve(3)) << ctrl.log();
   ctrl.signal(SIGTERM);
-  EXPECT_TRUE(host.spin_until(
-      [&] { return host.status && host.status->mode == controller_status_t::MODE_HOLD; }, 5s))
-      << ctrl.log();
+  EXPECT_TRUE(p.in_mode(controller_status_t::MODE_HOLD, 5s)) << ctrl.log();
   EXPECT_EQ(ctrl.wait_exit(5s), 0) << ctrl.log();
   EXPECT_NE(ctrl.log().find("in mode HOLD"), std::string::npos) << ctrl.log();
-  EXPECT_NE(ctrl.log().find("at rest"), std::string::npos)
+  EXPECT_NE(ctrl.log().find("the robot at rest"), std::string::npos)
       << "the stop ended by its time limit, not with the robot at rest\n"
       << ctrl.log();
 }

@@ -512,23 +512,38 @@ struct GravityRig {
     rig.cycle();
     return true;
   }
+  // Joint targets that swing the arm sideways, out of the box (no IK clamp on this path), sent
+  // every 100 cycles until the controller faults; the seconds it took (-1: no FAULT in 5 s).
+  double swing_out_of_the_box() {
+    std::vector<double> target = rig.home();
+    target[0] += 1.5;
+    for (int i = 0; i < 5000; ++i) {
+      if (i % 100 == 0) rig.target(target, 1, seq++);
+      rig.cycle();
+      if (rig.mode() == Mode::Fault) return i * rig.config.period_s;
+    }
+    return -1.0;
+  }
+  // Runs until every joint is slower than half the recovery's start velocity; the seconds it
+  // took (-1: not within `seconds`).
+  double run_until_still(double seconds) {
+    return rig.run_until(
+        [&] {
+          for (std::size_t j = 0; j < rig.n; ++j)
+            if (std::abs(rig.qd[j]) > 0.5 * rig.config.recovery_start_velocity_max_rad_s)
+              return false;
+          return true;
+        },
+        seconds);
+  }
+  int64_t seq = 0;
 };
 
 TEST(ControllerWorkspace, FaultsWhenTheMeasuredEndEffectorLeavesTheBox) {
   GravityRig g;
   ASSERT_TRUE(g.start_running());
   LoopbackRig& rig = g.rig;
-  // Joint targets that swing the arm sideways, out of the box (no IK clamp on this path).
-  std::vector<double> target = rig.home();
-  target[0] += 1.5;
-  int64_t seq = 0;
-  double t = -1;
-  for (int i = 0; i < 5000 && t < 0; ++i) {
-    if (i % 100 == 0) rig.target(target, 1, seq++);
-    rig.cycle();
-    if (rig.mode() == Mode::Fault) t = i * rig.config.period_s;
-  }
-  ASSERT_GT(t, 0.0) << "never left the box?";
+  ASSERT_GT(g.swing_out_of_the_box(), 0.0) << "never left the box?";
   const auto events = rig.events();
   std::string seen;
   for (const auto& e : events) seen += std::string(safety::to_string(e.code)) + " ";
@@ -536,8 +551,8 @@ TEST(ControllerWorkspace, FaultsWhenTheMeasuredEndEffectorLeavesTheBox) {
 }
 
 // Fault: the measured EE leaves the workspace box (arm swung sideways by joint targets), FAULT
-// damps only and the arm sags under gravity. Expected (docs/safety.md "Workspace recovery"):
-// reset_fault while still falling is refused, once still accepted into RECOVERING; the arm moves
+// brakes the arm to a hold. Expected (docs/safety.md "Workspace recovery"): reset_fault while
+// it still moves is refused, once still accepted into RECOVERING; the arm moves
 // home with gravity feed-forward at recovery_limit_scale of its limits (no measured |qd| above
 // half a joint's velocity limit) while the hand holds, targets sent meanwhile are not followed,
 // and within 15 s the EE is back in the box, the mode IDLE (setpoint = measured q) and a new
@@ -546,30 +561,15 @@ TEST(ControllerWorkspace, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdle) {
   GravityRig g;
   ASSERT_TRUE(g.start_running());
   LoopbackRig& rig = g.rig;
-  std::vector<double> target = rig.home();
-  target[0] += 1.5;
-  int64_t seq = 0;
-  for (int i = 0; i < 5000 && rig.mode() != Mode::Fault; ++i) {
-    if (i % 100 == 0) rig.target(target, 1, seq++);
-    rig.cycle();
-  }
-  ASSERT_EQ(rig.mode(), Mode::Fault);
+  ASSERT_GT(g.swing_out_of_the_box(), 0.0);
   ASSERT_EQ(rig.state().fault_bits, safety::fault_bit(FaultCode::Workspace));
-  // Refused while the arm still falls (damping only), accepted once still.
+  // Refused while the arm still brakes, accepted once still.
   rig.command(Verb::ResetFault, 0);
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Fault);
-  const double still_s = rig.run_until(
-      [&] {
-        for (std::size_t j = 0; j < rig.n; ++j)
-          if (std::abs(rig.qd[j]) > 0.5 * rig.config.recovery_start_velocity_max_rad_s)
-            return false;
-        return true;
-      },
-      20.0);
-  ASSERT_GT(still_s, 0.0) << "the damped arm never came to rest";
+  ASSERT_GT(g.run_until_still(20.0), 0.0) << "the arm never came to rest";
   ASSERT_EQ(rig.state().fault_bits, safety::fault_bit(FaultCode::Workspace))
-      << "the sag latched another fault";
+      << "the stop latched another fault";
   rig.events();
   rig.command(Verb::ResetFault, 0);
   rig.cycle();
@@ -580,7 +580,7 @@ TEST(ControllerWorkspace, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdle) {
   double peak_fraction = 0;  // of the velocity limit, worst joint
   int cycles = 0;
   while (rig.mode() == Mode::Recovering && cycles < 15000) {
-    if (cycles % 100 == 0) rig.target(away, 1, seq++);  // the old session's targets: not followed
+    if (cycles % 100 == 0) rig.target(away, 1, g.seq++);  // the old session's targets: ignored
     rig.cycle();
     ++cycles;
     for (std::size_t j = 0; j < rig.n; ++j) {
@@ -676,32 +676,17 @@ TEST(ControllerFaultHold, MotorsLatchedByACommandGapAreReEnabledIntoAHold) {
 // Fault: the arm swung out of the box by real motion (joint targets), then a 10 ms frame loss:
 // a FAULT with two latched causes (workspace, reply_timeout) and the EE outside the box.
 // Expected: no person needed. Once the replies are back and the hold has brought the arm to
-// rest (within 5 s), reset_fault is accepted into RECOVERING, which brings the arm home within 15 s, then IDLE and a new session
-// RUNNING.
+// rest (within 5 s), reset_fault is accepted into RECOVERING, which brings the arm home within
+// 15 s, then IDLE and a new session RUNNING.
 TEST(ControllerFaultHold, AMultiCauseFaultOutsideTheBoxRecoversToRunning) {
   GravityRig g;
   ASSERT_TRUE(g.start_running());
   LoopbackRig& rig = g.rig;
-  std::vector<double> target = rig.home();
-  target[0] += 1.5;
-  int64_t seq = 0;
-  for (int i = 0; i < 5000 && rig.mode() != Mode::Fault; ++i) {
-    if (i % 100 == 0) rig.target(target, 1, seq++);
-    rig.cycle();
-  }
-  ASSERT_EQ(rig.mode(), Mode::Fault);
+  ASSERT_GT(g.swing_out_of_the_box(), 0.0);
   rig.frames_lost = true;
   rig.run_for(0.01);
   rig.frames_lost = false;
-  const double still_s = rig.run_until(
-      [&] {
-        for (std::size_t j = 0; j < rig.n; ++j)
-          if (std::abs(rig.qd[j]) > 0.5 * rig.config.recovery_start_velocity_max_rad_s)
-            return false;
-        return true;
-      },
-      5.0);
-  ASSERT_GT(still_s, 0.0) << "the hold never came to rest";
+  ASSERT_GT(g.run_until_still(5.0), 0.0) << "the hold never came to rest";
   const uint64_t both = safety::fault_bit(FaultCode::Workspace) |
                         safety::fault_bit(FaultCode::ReplyTimeout);
   ASSERT_EQ(rig.state().fault_bits & both, both);
