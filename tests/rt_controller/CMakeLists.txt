@@ -23,8 +23,13 @@ add_test(NAME RtController.CheckConfigRefusesAllJointsOnOneClassicBus
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_config_test.sh $<TARGET_FILE:rt_controller>
                  ${CMAKE_CURRENT_SOURCE_DIR}/configs/dhand_sawyer_one_classic_bus.yaml 1
                  "bus 'all'")
+add_test(NAME RtController.CheckConfigRefusesAHomePoseOutsideTheWorkspaceBox
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_config_test.sh $<TARGET_FILE:rt_controller>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/configs/pincer_home_outside_box.yaml 1
+                 "y outside -0.100 .. 0.250 m")
 set_tests_properties(RtController.CheckConfigAcceptsTheDefaultThreeBusLayout
                      RtController.CheckConfigRefusesAllJointsOnOneClassicBus
+                     RtController.CheckConfigRefusesAHomePoseOutsideTheWorkspaceBox
                      PROPERTIES LABELS unit TIMEOUT 30)
 mtrf_add_gtest(rt_controller_tests
   SOURCES controller_test.cpp

@@ -57,8 +57,8 @@ workspace:
 # Relative to the repository root (this file lives in <root>/config/robots/). Made by the models
 # issue; the loader does not require them to exist.
 models:
-  robot_mjcf: models/dhand_sawyer/robot.xml
-  kinematics_mjcf: models/dhand_sawyer/robot.xml
+  robot_mjcf: ../../../models/dhand_sawyer/robot.xml
+  kinematics_mjcf: ../../../models/dhand_sawyer/robot.xml
 ee_site: palm_site
 
 # Node ids: arm 1-7; hand <finger><joint>: ff 11-14, mf 21-24 (bus fingers12), rf 31-34,
