@@ -14,7 +14,6 @@ std::vector<safety::JointLimits> limits_of(const ControllerConfig& c) {
   return out;
 }
 
-
 int64_t to_ns(double s) {
   return static_cast<int64_t>(std::llround(s * 1e9));
 }
@@ -258,10 +257,7 @@ void Controller::update_model_rt() {
 
 void Controller::apply_commands_rt(int64_t now_ns) {
   while (channels_->commands.pop(request_)) {
-    // reset_fault needs the measured state inside every hard limit (fresh replies from every
-    // joint) and the EE inside the box, or, for a workspace-only FAULT, joints inside and still
-    // (RECOVERING). Latched motor faults (COMMAND_TIMEOUT after a fault's damping, ...) are
-    // cleared by the reset itself (ENABLE), so only the measured state counts here.
+    // reset_fault is judged on the present state (reset_check_rt, controller_fault.cpp).
     const safety::ResetCheck check =
         request_.verb == safety::Verb::ResetFault ? reset_check_rt() : safety::ResetCheck::Outside;
     const safety::Mode before = modes_.mode();
