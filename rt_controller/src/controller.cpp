@@ -316,16 +316,21 @@ void Controller::apply_targets_rt(int64_t now_ns) {
     modes_.action_age_rt(action_watchdog_.check_rt(now_ns), events_);
 }
 
+// hold_target_ = the limiter's time-optimal stopping point from the current setpoint (soft
+// limits applied), so every joint decelerates within its limits and does not swing back; the
+// setpoint itself where that cannot be computed.
+void Controller::brake_to_stop_rt(safety::Mode mode) {
+  if (is_error(limiter_.stopping_positions_rt(lim_in_, hold_target_)) ||
+      soft_.clamp_rt(hold_target_.data(), mode, events_) < 0) {
+    std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), hold_target_.begin());
+  }
+}
+
 void Controller::choose_limiter_target_rt() {
   const safety::Mode mode = modes_.mode();
   if (mode != last_mode_) {
     if (mode == safety::Mode::Hold) {
-      // Brake: aim at the limiter's own time-optimal stopping point from the current setpoint,
-      // so every joint decelerates within its limits and does not swing back.
-      if (is_error(limiter_.stopping_positions_rt(lim_in_, hold_target_)) ||
-          soft_.clamp_rt(hold_target_.data(), mode, events_) < 0) {
-        std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), hold_target_.begin());
-      }
+      brake_to_stop_rt(mode);
     } else if (mode == safety::Mode::SafeIdle || mode == safety::Mode::Idle) {
       if (last_mode_ != safety::Mode::Init) {
         std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), hold_target_.begin());
@@ -340,10 +345,7 @@ void Controller::choose_limiter_target_rt() {
     if (mode == safety::Mode::Fault) {
       fault_cycles_ = 0;
       // A controlled stop: brake to the stopping point like HOLD (unused while FAULT damps).
-      if (is_error(limiter_.stopping_positions_rt(lim_in_, hold_target_)) ||
-          soft_.clamp_rt(hold_target_.data(), mode, events_) < 0) {
-        std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), hold_target_.begin());
-      }
+      brake_to_stop_rt(mode);
     }
     last_mode_ = mode;
   }
@@ -351,10 +353,7 @@ void Controller::choose_limiter_target_rt() {
   if (mode == safety::Mode::Fault) hold_in_fault_rt();
   if (stopping_ && !stop_braking_) {
     // The controlled stop: brake from wherever the setpoint is, as HOLD does.
-    if (is_error(limiter_.stopping_positions_rt(lim_in_, hold_target_)) ||
-        soft_.clamp_rt(hold_target_.data(), mode, events_) < 0) {
-      std::copy(lim_out_.new_position.begin(), lim_out_.new_position.end(), hold_target_.begin());
-    }
+    brake_to_stop_rt(mode);
     set_limiter_scale_rt(1.0);
     stop_braking_ = true;
   }

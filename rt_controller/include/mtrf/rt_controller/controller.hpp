@@ -184,6 +184,7 @@ class Controller {
   void apply_commands_rt(int64_t now_ns);
   void apply_targets_rt(int64_t now_ns);
   void choose_limiter_target_rt();
+  void brake_to_stop_rt(safety::Mode mode);
   void compute_torques_rt();
   void reseed_from_measured_rt();
   void follow_measured_rt(std::size_t j);
