@@ -67,7 +67,8 @@ target_sources(mtrf_host PRIVATE
   ${mtrf_host_family_sources}
   src/host/state_table.cpp
   src/host/tools/graph_tool.cpp
-  src/host/tools/reward_tool.cpp)
+  src/host/tools/reward_tool.cpp
+  src/host/tools/operator_tool.cpp)
 target_link_libraries(mtrf_host PRIVATE yaml-cpp CLI11::CLI11)
 
 # --stack in-process: the robots simulated in the host's process (sim_robot/). A library of its

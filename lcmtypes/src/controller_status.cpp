@@ -110,6 +110,7 @@ Verdict validate(const controller_status_t& m, const Layout& layout) {
     }
   }
   c.boolean("auth_enabled", m.auth_enabled);
+  c.boolean("held_by_command", m.held_by_command);
   return c.verdict();
 }
 
@@ -151,6 +152,8 @@ const wire::Schema& schema_of<controller_status_t>() {
       {"rejected_command_by_reason", Kind::i64, kRejectReasons, -1},
       {"last_reject_reason", Kind::string, 1, -1},
       {"auth_enabled", Kind::boolean, 1, -1},
+      {"held_by_command", Kind::boolean, 1, -1},
+      {"attention", Kind::string, 1, -1},
   };
   static const wire::Schema kSchema{"controller_status_t", controller_status_t::getHash(), kFields};
   return kSchema;

@@ -30,6 +30,7 @@ Verdict validate(const observation_t& m, const Layout& layout) {
   c.at_least("step", m.step, int64_t{0});
   c.at_least("action_seq_applied", m.action_seq_applied, int64_t{-1});
   detail::check_mode(c, "mode", m.mode);
+  c.boolean("held_by_command", m.held_by_command);
   c.size_equals("n_joints", m.n_joints, layout.n_joints, "joints in the robot description");
   c.vector_size("q", m.q.size(), m.n_joints, "n_joints");
   c.vector_size("qd", m.qd.size(), m.n_joints, "n_joints");
@@ -57,9 +58,10 @@ const wire::Schema& schema_of<observation_t>() {
       {"action_seq_applied", Kind::i64, 1, -1},
       {"mode", Kind::i8, 1, -1},
       {"fault_bits", Kind::i64, 1, -1},
+      {"held_by_command", Kind::boolean, 1, -1},
       {"n_joints", Kind::i32, 1, -1},
-      {"q", Kind::f64, 0, 7},
-      {"qd", Kind::f64, 0, 7},
+      {"q", Kind::f64, 0, 8},
+      {"qd", Kind::f64, 0, 8},
       {"ee_pos", Kind::f64, 3, -1},
       {"ee_quat", Kind::f64, 4, -1},
       {"object_valid", Kind::boolean, 1, -1},

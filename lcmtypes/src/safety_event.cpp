@@ -41,6 +41,20 @@ const char* safety_code_name(int16_t code) {
   }
 }
 
+const char* persons_action(int16_t code) {
+  using E = safety_event_t;
+  switch (code) {
+    case E::CODE_ESTOP: return "release the e-stop and reset the fault";
+    case E::CODE_TEMPERATURE: return "let the motor cool and find why it overheated";
+    case E::CODE_ENCODER_SPIKE: return "check the joint's encoder and its cable";
+    case E::CODE_BUS_OFF: return "check the bus wiring and termination";
+    case E::CODE_MOTOR_FAULT: return "check the motor's driver, encoder and supply";
+    case E::CODE_POSITION_HARD_LIMIT:
+      return "bring the joint back inside its range and check why it left it";
+    default: return nullptr;
+  }
+}
+
 Verdict validate(const safety_event_t& m, const Layout& layout) {
   using E = safety_event_t;
   detail::Checker c("safety_event_t");

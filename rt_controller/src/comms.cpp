@@ -7,6 +7,7 @@
 
 #include "mtrf/hw/budget.hpp"
 #include "mtrf/msg/channels.hpp"
+#include "mtrf/msg/safety_event.hpp"
 #include "mtrf/msg/utime.hpp"
 #include "mtrf/robot_bindings/bindings.hpp"
 
@@ -176,7 +177,52 @@ void Comms::publish_event(const safety::Event& e, int64_t utime) {
     what += " on joint '" + d_->joints[static_cast<std::size_t>(e.joint)].name + "'";
   }
   event_.detail = what + (e.active ? "" : " cleared");
+  // A cause the controller cannot leave by itself says what a person must do. A motor_fault
+  // event carries the reply's fault bits in `measured`.
+  const char* action = msg::persons_action(static_cast<int16_t>(e.code));
+  const bool motors_recover =
+      e.code == safety::FaultCode::MotorFault &&
+      (static_cast<uint8_t>(e.measured) & kBadMotorBits & ~kRecoverableMotorBits) == 0;
+  if (e.active && e.reaction == safety::Reaction::Fault && action != nullptr && !motors_recover)
+    event_.detail += ": a person must " + std::string(action);
   publish(std::string(msg::kChannelSafetyEvent), event_);
+}
+
+// CTRL_STATUS.attention: each latched cause no controller can leave by itself, with the joints
+// it concerns where the state names them, and a latched operator's hold.
+std::string Comms::attention() const {
+  std::string out;
+  auto add = [&](const std::string& what, const char* action) {
+    if (!out.empty()) out += "; ";
+    out += what + ": " + action;
+  };
+  const std::size_t n = d_->joints.size();
+  auto joints = [&](auto pick) {
+    std::string names;
+    for (std::size_t j = 0; j < n; ++j)
+      if (pick(j)) names += (names.empty() ? " on joint '" : "', '") + d_->joints[j].name;
+    return names.empty() ? names : names + "'";
+  };
+  for (int16_t code = 0; code < 64; ++code) {
+    if ((state_.fault_bits & (uint64_t{1} << code)) == 0) continue;
+    const char* action = msg::persons_action(code);
+    if (action == nullptr) continue;
+    std::string where;
+    if (code == safety_event_t::CODE_MOTOR_FAULT) {
+      where = joints([&](std::size_t j) {
+        return (state_.motor_faults[j] & kBadMotorBits & ~kRecoverableMotorBits) != 0;
+      });
+      if (where.empty()) continue;  // only latches the controller clears itself
+    } else if (code == safety_event_t::CODE_POSITION_HARD_LIMIT) {
+      where = joints([&](std::size_t j) {
+        const robot::Limits& l = d_->joints[j].limits;
+        return !(state_.q_rad[j] >= l.position_min_rad && state_.q_rad[j] <= l.position_max_rad);
+      });
+    }
+    add(msg::safety_code_name(code) + where, action);
+  }
+  if (state_.held_by_command) add("held by an operator's HOLD", "send resume to release it");
+  return out;
 }
 
 void Comms::collect() {
@@ -261,6 +307,8 @@ void Comms::publish_status(int64_t now_ns) {
     status_.rejected_command_by_reason[k] = command_gate_.refusals().by_reason[k];
   }
   status_.auth_enabled = config_.key.enabled() ? 1 : 0;
+  status_.held_by_command = state_.held_by_command ? 1 : 0;
+  status_.attention = attention();
   status_.last_reject_reason =
       !action_gate_.refusals().last_reason.empty()    ? action_gate_.refusals().last_reason
       : !command_gate_.refusals().last_reason.empty() ? command_gate_.refusals().last_reason
@@ -278,6 +326,7 @@ void Comms::publish_observation(int64_t now_ns) {
   obs_.action_seq_applied = state_.action_seq_applied;
   obs_.mode = static_cast<int8_t>(state_.mode);
   obs_.fault_bits = static_cast<int64_t>(state_.fault_bits);
+  obs_.held_by_command = state_.held_by_command ? 1 : 0;
   for (std::size_t j = 0; j < n; ++j) {
     obs_.q[j] = state_.q_rad[j];
     obs_.qd[j] = state_.qd_rad_s[j];

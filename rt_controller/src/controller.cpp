@@ -516,6 +516,7 @@ void Controller::step_rt(int64_t now_ns, int64_t lateness_ns) noexcept {
   state_.worst_reply_missing_cycles =
       state_.worst_reply_joint >= 0 ? reply_watchdog_.missing_cycles(state_.worst_reply_joint) : 0;
   state_.shutdown_requested = modes_.shutdown_requested();
+  state_.held_by_command = modes_.held_by_command();
   state_.commands_refused = commands_refused_;
   state_.last_command_result = last_command_result_;
   for (std::size_t j = 0; j < n_; ++j) {

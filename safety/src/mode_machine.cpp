@@ -45,6 +45,7 @@ CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, ResetCheck 
   switch (verb) {
     case Verb::StartSession:
       if (mode_ != Mode::Idle && mode_ != Mode::SafeIdle) return CommandResult::RefusedMode;
+      if (held_by_command_) return CommandResult::RefusedMode;  // the operator's resume first
       if (session_id <= last_session_id_) return CommandResult::RefusedSession;
       if (mode_ == Mode::SafeIdle)
         transition_rt(Mode::Idle, FaultCode::None, Reaction::None, events);
@@ -54,6 +55,14 @@ CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, ResetCheck 
       return CommandResult::Accepted;
 
     case Verb::Resume:
+      // The release of a commanded hold, by the operator (session 0) or for the running
+      // session: HOLD goes on in the same session; in any other mode (the hold outlived its
+      // session: SAFE_IDLE, a FAULT) only the latch goes, and the next session may start.
+      if (held_by_command_ && (session_id == 0 || session_id == session_id_)) {
+        held_by_command_ = false;
+        if (mode_ == Mode::Hold) transition_rt(Mode::Running, FaultCode::None, Reaction::None, events);
+        return CommandResult::Accepted;
+      }
       if (mode_ == Mode::Running && session_id == session_id_) return CommandResult::Accepted;
       if (mode_ != Mode::Hold) return CommandResult::RefusedMode;
       if (session_id != session_id_) return CommandResult::RefusedSession;
@@ -61,9 +70,11 @@ CommandResult ModeMachine::command_rt(Verb verb, int64_t session_id, ResetCheck 
       return CommandResult::Accepted;
 
     case Verb::Hold:
-      if (mode_ == Mode::Hold) return CommandResult::Accepted;
-      if (mode_ != Mode::Running) return CommandResult::RefusedMode;
-      if (session_id != session_id_) return CommandResult::RefusedSession;
+      // The host never sends hold: a hold is an operator's (session 0, or the running one's),
+      // and latches (held_by_command).
+      if (mode_ != Mode::Running && mode_ != Mode::Hold) return CommandResult::RefusedMode;
+      if (session_id != 0 && session_id != session_id_) return CommandResult::RefusedSession;
+      held_by_command_ = true;
       transition_rt(Mode::Hold, FaultCode::None, Reaction::Hold, events);
       return CommandResult::Accepted;
 

@@ -39,7 +39,7 @@ target_link_libraries(key_mismatch_tests PRIVATE mtrf::host mtrf::robot_descript
 # Training end to end: sim_bridge + rt_controller + host_learner train (issue 7).
 mtrf_add_process_test(training_tests training_test.cpp
   Training.EndToEndRunsResumesAndFollowsTheTaskGraph integration 900)
-target_link_libraries(training_tests PRIVATE mtrf::host mtrf::sac yaml-cpp)
+target_link_libraries(training_tests PRIVATE mtrf::host mtrf::sac mtrf::robot_description yaml-cpp)
 
 # Evaluation end to end: archived start states, restores through the controller, eval lines.
 mtrf_add_process_test(eval_tests eval_test.cpp

@@ -7,6 +7,7 @@
 //   host process resumes it: the replay buffers hold every transition of the first run (counts
 //   before == after) and the counters continue instead of restarting;
 // - a full disk while checkpointing stops the run with the reason and loses no checkpoint;
+// - an operator's hold and e-stop latch until the operator releases them;
 // - every method (mtrf, sac, reset_controller, perturbation) runs end to end on the pincer and
 //   every family runs MTRF phases in its own scene.
 
@@ -28,6 +29,7 @@
 #include "host_fixture.hpp"
 #include "mtrf/host/run_folder.hpp"
 #include "mtrf/host/task_family.hpp"
+#include "mtrf/robot_description/loader.hpp"
 #include "mtrf/sac/checkpoint.hpp"
 #include "mtrf/sac/replay_buffer.hpp"
 #include "process.hpp"
@@ -184,6 +186,72 @@ TEST(Training, PincerMtrfFollowsDeclaredEdgesUsesNoResetsAndResumesWithBuffersIn
 
   const std::string sim = stack.sim_log();
   EXPECT_NE(sim.find(" 0 set_state used"), std::string::npos) << sim;
+}
+
+// An operator's hold and e-stop latch until the operator releases them (docs/safety.md "Holds"
+// and "What a person must do"). Sent by `host_learner operator` while a host trains with the
+// shipped fault policy: for 3 s after each, the controller is never RUNNING (the host neither
+// resumes the hold, through its decay to SAFE_IDLE, nor resets the e-stop) and CTRL_STATUS says
+// what a person must do; once the operator releases it, training goes on and completes.
+TEST(Training, AnOperatorsHoldAndEstopLatchUntilTheOperatorReleasesThem) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+  using S = controller_status_t;
+  const fs::path run = fresh_run_dir("operator");
+  const std::string robot_file = kRoot + "/" + family_key("pincer", "robot_file");
+  const robot::Description d = robot::load_description(robot_file);
+  Stack stack("pincer");
+  testing::Host watch(d);
+  auto host = Stack::start_train("pincer", "mtrf", run, 400);
+  auto op = [&](const std::string& verb) {
+    testing::Process p({MTRF_HOST_LEARNER, "operator", verb, "--robot", robot_file, "--no-auth",
+                        "--lcm-url", testing::kUrl},
+                       testing::log_path("operator_" + verb));
+    const int rc = p.wait_exit(10s);
+    return rc == 0 ? std::string() : "exit " + std::to_string(rc) + ": " + p.log();
+  };
+  auto mode_is = [&](int8_t mode) { return watch.status && watch.status->mode == mode; };
+  // Every status for 3 s after the first that shows `latched`: none RUNNING, each `latched`.
+  auto held_for_3s = [&](auto latched, std::string* attention) {
+    if (!watch.spin_until([&] { return watch.status && latched(*watch.status); }, 5s))
+      return std::string("never latched");
+    std::string broken;
+    const auto until = std::chrono::steady_clock::now() + 3s;
+    watch.spin_until(
+        [&] {
+          if (watch.status->mode == S::MODE_RUNNING) broken = "RUNNING again";
+          if (!latched(*watch.status)) broken = "released";
+          *attention = watch.status->attention;
+          return !broken.empty() || std::chrono::steady_clock::now() > until;
+        },
+        4s);
+    return broken;
+  };
+  ASSERT_TRUE(watch.spin_until([&] { return mode_is(S::MODE_RUNNING); }, 60s)) << host->log();
+
+  ASSERT_EQ(op("hold"), "");
+  std::string attention;
+  EXPECT_EQ(held_for_3s([](const S& s) { return s.held_by_command != 0; }, &attention), "");
+  EXPECT_NE(attention.find("held by an operator"), std::string::npos) << attention;
+  ASSERT_EQ(op("resume"), "");
+  ASSERT_TRUE(watch.spin_until([&] { return mode_is(S::MODE_RUNNING); }, 20s)) << host->log();
+  EXPECT_NE(host->log().find("held by an operator (a commanded HOLD)"), std::string::npos)
+      << host->log();
+
+  ASSERT_EQ(op("estop"), "");
+  EXPECT_EQ(held_for_3s(
+                [](const S& s) {
+                  return s.mode == S::MODE_FAULT &&
+                         ((s.fault_bits >> safety_event_t::CODE_ESTOP) & 1) != 0;
+                },
+                &attention),
+            "");
+  EXPECT_NE(attention.find("estop: release the e-stop"), std::string::npos) << attention;
+  EXPECT_NE(host->log().find("waiting for a person to reset it"), std::string::npos)
+      << host->log();
+  ASSERT_EQ(op("reset_fault"), "");
+  ASSERT_TRUE(watch.spin_until([&] { return mode_is(S::MODE_RUNNING); }, 30s)) << host->log();
+  EXPECT_EQ(host->wait_exit(180s), 0) << host->log();
+  EXPECT_NE(host->log().find("reset by a person"), std::string::npos) << host->log();
 }
 
 TEST(Training, EveryMethodRunsEndToEndOnThePincer) {

@@ -193,6 +193,46 @@ TEST_F(ModeMachineTest, HoldCommandStopsARunningSession) {
   EXPECT_EQ(m.command_rt(Verb::Hold, 2, true, events), CommandResult::Accepted);  // idempotent
 }
 
+// An operator's HOLD latches until their resume: a late host's HOLD does not latch, a commanded
+// one does, through the SAFE_IDLE it decays into and through a FAULT and its reset; no session
+// starts meanwhile, and the resume releases it wherever the session has gone.
+TEST_F(ModeMachineTest, ACommandedHoldLatchesUntilAResumeEvenPastItsSession) {
+  start(2);
+  m.action_age_rt(ActionAge::Stale, events);
+  ASSERT_EQ(m.mode(), Mode::Hold);
+  EXPECT_FALSE(m.held_by_command()) << "a late host's HOLD is the host's to resume";
+  ASSERT_EQ(m.command_rt(Verb::Hold, 2, true, events), CommandResult::Accepted);
+  EXPECT_TRUE(m.held_by_command());
+  m.action_age_rt(ActionAge::Lost, events);
+  ASSERT_EQ(m.mode(), Mode::SafeIdle);
+  EXPECT_TRUE(m.held_by_command());
+  EXPECT_EQ(m.command_rt(Verb::StartSession, 3, true, events), CommandResult::RefusedMode);
+  Event cause;
+  cause.code = FaultCode::ReplyTimeout;
+  m.fault_rt(cause, events);
+  ASSERT_EQ(m.command_rt(Verb::ResetFault, 0, true, events), CommandResult::Accepted);
+  ASSERT_EQ(m.mode(), Mode::Idle);
+  EXPECT_EQ(m.command_rt(Verb::StartSession, 3, true, events), CommandResult::RefusedMode)
+      << "a FAULT and its reset do not release an operator's hold";
+  EXPECT_EQ(m.command_rt(Verb::Resume, 0, true, events), CommandResult::Accepted);
+  EXPECT_FALSE(m.held_by_command());
+  EXPECT_EQ(m.mode(), Mode::Idle);
+  EXPECT_EQ(m.command_rt(Verb::StartSession, 3, true, events), CommandResult::Accepted);
+
+  // The operator's tool sends session 0: held and released in HOLD itself, RUNNING again in
+  // the same session. A resume of another session releases nothing.
+  ASSERT_EQ(m.command_rt(Verb::Hold, 0, true, events), CommandResult::Accepted);
+  EXPECT_EQ(m.command_rt(Verb::Resume, 9, true, events), CommandResult::RefusedSession);
+  EXPECT_TRUE(m.held_by_command());
+  ASSERT_EQ(m.command_rt(Verb::Resume, 0, true, events), CommandResult::Accepted);
+  EXPECT_EQ(m.mode(), Mode::Running);
+  EXPECT_EQ(m.session_id(), 3);
+  EXPECT_FALSE(m.held_by_command());
+  // Not latched, an operator's resume (session 0) does not end the host's HOLD.
+  m.action_age_rt(ActionAge::Stale, events);
+  EXPECT_EQ(m.command_rt(Verb::Resume, 0, true, events), CommandResult::RefusedSession);
+}
+
 TEST_F(ModeMachineTest, ShutdownIsRefusedWhileRunningAndRequestedOtherwiseWithoutChangingMode) {
   start(2);
   EXPECT_EQ(m.command_rt(Verb::Shutdown, 2, true, events), CommandResult::RefusedMode);

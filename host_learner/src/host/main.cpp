@@ -157,6 +157,7 @@ int main(int argc, char** argv) {
   ev->add_flag("--no-auth", eo.no_auth, "send unauthenticated messages (sim only)");
   mtrf::host::add_graph_command(app, config_dir);
   mtrf::host::add_reward_command(app, config_dir);
+  mtrf::host::add_operator_command(app);
   CLI11_PARSE(app, argc, argv);
 
   if (ev->parsed()) {

@@ -156,6 +156,7 @@ void RobotEnv::start_session(int64_t session_id) {
                            status_->mode == controller_status_t::MODE_FAULT);
       },
       "ready controller (IDLE)");
+  wait_while_held_by_operator();
   if (status_->mode == controller_status_t::MODE_FAULT) {
     throw RobotError(RobotError::Kind::Fault, "controller is in FAULT (" +
                                                   fault_text(status_->fault_bits) +
@@ -220,6 +221,41 @@ const observation_t& RobotEnv::next_observation() {
     throw RobotError(RobotError::Kind::Fault,
                      "controller faulted (" + fault_text(current_.fault_bits) + ")");
   }
+  // An operator's HOLD is theirs to release: wait, stepping nothing, for the session to go on
+  // (their resume) or end (SAFE_IDLE, after which start_session waits for the release).
+  if (current_.mode == controller_status_t::MODE_HOLD && current_.held_by_command != 0) {
+    announce_operator_hold();
+    while (current_.mode == controller_status_t::MODE_HOLD && current_.held_by_command != 0) {
+      throw_if_stop_requested();
+      const auto ours = [&] {
+        return latest_ && latest_->step > last_step_ && latest_->session_id == session_;
+      };
+      // Our session's observations stop when it ends (SAFE_IDLE, FAULT): the status says so.
+      const auto ended = [&] {
+        return status_ && (status_->session_id != session_ ||
+                           (status_->mode != controller_status_t::MODE_HOLD &&
+                            status_->mode != controller_status_t::MODE_RUNNING));
+      };
+      spin_until([&] { return ours() || ended(); }, "observation while held by an operator");
+      if (!ours()) {
+        operator_hold_announced_ = false;
+        if (status_->mode == controller_status_t::MODE_FAULT) {
+          throw RobotError(RobotError::Kind::Fault,
+                           "controller faulted (" + fault_text(status_->fault_bits) + ")");
+        }
+        throw RobotError(RobotError::Kind::SessionEnded,
+                         std::string("session ended while held by an operator (") +
+                             mode_name(status_->mode) + ")");
+      }
+      current_ = *latest_;
+      last_step_ = current_.step;
+    }
+    operator_hold_announced_ = false;
+    if (current_.mode == controller_status_t::MODE_FAULT) {
+      throw RobotError(RobotError::Kind::Fault,
+                       "controller faulted (" + fault_text(current_.fault_bits) + ")");
+    }
+  }
   if (current_.mode == controller_status_t::MODE_HOLD) {  // we were late: the same session goes on
     command(command_t::VERB_RESUME);
     ++resumes_;
@@ -227,6 +263,32 @@ const observation_t& RobotEnv::next_observation() {
   if (current_.mode == controller_status_t::MODE_SAFE_IDLE)
     throw RobotError(RobotError::Kind::SessionEnded, "session ended (SAFE_IDLE)");
   return current_;
+}
+
+void RobotEnv::throw_if_stop_requested() const {
+  if (config_.stop_requested != nullptr && config_.stop_requested->load())
+    throw RobotError(RobotError::Kind::SessionEnded, "stop requested while held by an operator");
+}
+
+void RobotEnv::announce_operator_hold() {
+  if (operator_hold_announced_) return;
+  operator_hold_announced_ = true;
+  std::fprintf(stderr,
+               "train: robot '%s' is held by an operator (a commanded HOLD): waiting for their "
+               "resume\n",
+               config_.robot_id.c_str());
+}
+
+// No time limit: an operator's hold lasts as long as they need. The controller's statuses keep
+// coming meanwhile; a controller that goes silent is reported as usual.
+void RobotEnv::wait_while_held_by_operator() {
+  while (status_ && status_->held_by_command != 0) {
+    throw_if_stop_requested();
+    announce_operator_hold();
+    const auto seen = status_->seq;
+    spin_until([&] { return status_->seq != seen; }, "CTRL_STATUS while held by an operator");
+  }
+  operator_hold_announced_ = false;
 }
 
 void RobotEnv::send_action(const observation_t& obs, action_t action) {

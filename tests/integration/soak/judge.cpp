@@ -15,12 +15,10 @@ namespace {
 
 using C = controller_status_t;
 
-// A stretch of consecutive statuses in FAULT: [first, last], and whether a status after it
-// shows the controller out of FAULT.
+// A stretch of consecutive statuses in FAULT: [first, last].
 struct Episode {
   std::size_t first = 0, last = 0;
   int64_t latched = 0;
-  bool recovered = false;
   bool attributed = false;
 };
 
@@ -29,12 +27,11 @@ std::vector<Episode> fault_episodes(const std::vector<StatusSample>& s) {
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s[i].mode != C::MODE_FAULT) continue;
     if (out.empty() || out.back().last + 1 != i || s[out.back().last].mode != C::MODE_FAULT) {
-      out.push_back({i, i, 0, false, false});
+      out.push_back({i, i, 0, false});
     }
     out.back().last = i;
     out.back().latched |= s[i].fault_bits;
   }
-  for (Episode& e : out) e.recovered = e.last + 1 < s.size();
   return out;
 }
 
@@ -396,8 +393,22 @@ Judgement judge(const std::vector<PlannedFault>& plan, const robot::Description&
   for (const Episode& e : episodes) {
     if (e.attributed) continue;
     const double late_ms = sim_late_ms_near(t.sim_clock, s[e.first].utime);
-    j.unplanned.push_back({s[e.first].utime, s[e.first].fault_bits, e.latched, e.recovered, late_ms,
-                           stall_explains(s[e.first].fault_bits, late_ms, robot)});
+    UnplannedFault u{s[e.first].utime, s[e.first].fault_bits, e.latched, false, -1, late_ms,
+                     stall_explains(s[e.first].fault_bits, late_ms, robot), false};
+    int64_t old_session = 0;
+    for (std::size_t i = 0; i <= e.first; ++i) old_session = std::max(old_session, s[i].session_id);
+    const std::size_t back = recovery_index(s, e.first, old_session);
+    if (back < s.size()) {
+      u.recovery_s = static_cast<double>(s[back].utime - u.utime) / 1e6;
+      u.recovered = u.recovery_s <= o.recovery_deadline_s;
+    }
+    // A FAULT too close to the end of the run to have been recovered by then is not held
+    // against it; any other must be back in RUNNING within the recovery deadline.
+    const bool too_late_to_judge =
+        !u.recovered && back == s.size() &&
+        static_cast<double>(s.back().utime - u.utime) / 1e6 < o.recovery_deadline_s;
+    u.ok = u.recovered || too_late_to_judge;
+    j.unplanned.push_back(u);
   }
   for (const LimitExcess& x : t.excesses) {
     bool excuse = false;

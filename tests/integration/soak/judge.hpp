@@ -88,9 +88,11 @@ struct UnplannedFault {
   int64_t utime = 0;          // first status in FAULT
   int64_t codes = 0;          // fault bits at that status (the cause)
   int64_t codes_latched = 0;  // every bit latched until the reset
-  bool recovered = false;     // left FAULT afterwards
+  bool recovered = false;     // reset_fault -> IDLE -> RUNNING in a newer session in time
+  double recovery_s = -1;     // first status in FAULT to RUNNING again (-1: never)
   double sim_late_ms = 0;     // sim_bridge's latest period start around it (sim_late_ms_near)
   bool stall = false;         // stall_explains(codes, sim_late_ms)
+  bool ok = false;            // recovered, or raised too close to the run's end to be judged
 };
 
 // The latest any sim_bridge control period started [ms], over the SIM_STATE records published

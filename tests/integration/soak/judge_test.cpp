@@ -112,6 +112,44 @@ TEST_F(Judge, UnplannedDeadlineMissIsListedWithItsCodeAndNotBlamedOnALaterFault)
   EXPECT_TRUE(j.unplanned[0].recovered);
 }
 
+// The strict verdict: an unplanned FAULT must be back in RUNNING, in a newer session, within the
+// recovery deadline (60 s); one that stays in FAULT fails, unless the run ended less than the
+// deadline after it (there was no time to judge it).
+TEST_F(Judge, AnUnplannedFaultMustBeBackInRunningWithinTheRecoveryDeadline) {
+  status(0, 5, C::MODE_RUNNING, 0, 5);
+  status(5, 6, C::MODE_FAULT, bit(10), 5);
+  status(6, 6.2, C::MODE_IDLE);
+  status(6.2, 70, C::MODE_RUNNING, 0, 6);
+  auto j = judge({}, d, t);
+  ASSERT_EQ(j.unplanned.size(), 1U);
+  EXPECT_TRUE(j.unplanned[0].ok);
+  EXPECT_NEAR(j.unplanned[0].recovery_s, 1.2, 0.02);
+
+  t.status.clear();
+  status(0, 5, C::MODE_RUNNING, 0, 5);
+  status(5, 70, C::MODE_FAULT, bit(10), 5);  // never reset: 65 s in FAULT
+  j = judge({}, d, t);
+  ASSERT_EQ(j.unplanned.size(), 1U);
+  EXPECT_FALSE(j.unplanned[0].recovered);
+  EXPECT_FALSE(j.unplanned[0].ok);
+
+  t.status.clear();
+  status(0, 5, C::MODE_RUNNING, 0, 5);
+  status(5, 6, C::MODE_FAULT, bit(10), 5);
+  status(6, 70, C::MODE_IDLE);  // reset, but no new session within 60 s
+  j = judge({}, d, t);
+  ASSERT_EQ(j.unplanned.size(), 1U);
+  EXPECT_FALSE(j.unplanned[0].ok);
+
+  t.status.clear();
+  status(0, 30, C::MODE_RUNNING, 0, 5);
+  status(30, 40, C::MODE_FAULT, bit(10), 5);  // the run ends 10 s into it
+  j = judge({}, d, t);
+  ASSERT_EQ(j.unplanned.size(), 1U);
+  EXPECT_FALSE(j.unplanned[0].recovered);
+  EXPECT_TRUE(j.unplanned[0].ok);
+}
+
 TEST_F(Judge, RareFrameLossMustNotFaultOnMissingReplies) {
   status(0, 30, C::MODE_RUNNING, 0, 5);
   EXPECT_TRUE(judge({{"frame_drop", 20.0, 3.0, 0.02, "pincer"}}, d, t).faults[0].ok);

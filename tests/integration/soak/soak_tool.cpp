@@ -2,12 +2,13 @@
 //
 //   soak_tool plan    --robot R --seed S --seconds T --out faults.yaml
 //   soak_tool judge   --robot R --plan faults.yaml --run-dir DIR --family F --minutes M ...
-//   soak_tool dump    --robot R --run-dir DIR --from-s A --to-s B
+//                     [--lockstep]
+//   soak_tool dump    --robot R --run-dir DIR --from-s A --to-s B [--lockstep]
 //
-// `plan` writes the random fault schedule sim_bridge --faults reads (fault_plan.hpp).
-// (FAULTs are reset by the host itself: host_learner train --fault-policy, soak/fault_policy.yaml.) `judge` reads the run's
-// LCM log and run folder and prints the soak summary JSON (judge.hpp); exit 0 only when the run
-// passed.
+// `plan` writes the random fault schedule sim_bridge --faults reads (fault_plan.hpp); the host
+// resets the FAULTs it causes itself (host_learner train --fault-policy, soak/fault_policy.yaml).
+// `judge` reads the run's LCM log and run folder and prints the soak summary JSON (judge.hpp);
+// exit 0 only when the run passed. A lockstep run is judged on the sim clock (sim_time.hpp).
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +18,7 @@
 #include <map>
 #include <optional>
 #include <regex>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,6 +29,7 @@
 #include "fault_plan.hpp"
 #include "judge.hpp"
 #include "log_reader.hpp"
+#include "sim_time.hpp"
 #include "mtrf/host/run_folder.hpp"
 #include "mtrf/robot_description/loader.hpp"
 #include "mtrf/sac/replay_buffer.hpp"
@@ -115,22 +118,31 @@ struct JudgeArgs {
   std::string plan, run_dir, family;
   double minutes = 0, wall_s = 0;
   int64_t host_restarts = 0, seed = 0;
+  bool lockstep = false;
   std::string out;
 };
 
-int judge(const robot::Description& d, const JudgeArgs& a) {
-  const fs::path run(a.run_dir);
-  const std::vector<soak::PlannedFault> plan = soak::load_plan(a.plan);
+// The run's LCM log (lcm.log.00, .01, ... in order) as a timeline; a lockstep run's on the sim
+// clock (sim_time.hpp).
+soak::Timeline read_timeline(const robot::Description& d, const fs::path& run, bool lockstep,
+                             soak::LogStats* stats = nullptr) {
   std::vector<std::string> logs;
   for (const auto& e : fs::directory_iterator(run))
     if (e.path().filename().string().rfind("lcm.log", 0) == 0) logs.push_back(e.path().string());
   std::sort(logs.begin(), logs.end());
-  if (logs.empty()) {
-    std::fprintf(stderr, "soak_tool judge: no lcm.log.* in %s\n", a.run_dir.c_str());
-    return 1;
-  }
-  soak::Timeline timeline;
-  const soak::LogStats log_stats = soak::read_logs(logs, d, d.id, timeline);
+  if (logs.empty()) throw std::runtime_error("no lcm.log.* in " + run.string());
+  soak::Timeline t;
+  const soak::LogStats s = soak::read_logs(logs, d, d.id, t);
+  if (stats != nullptr) *stats = s;
+  if (lockstep) soak::lockstep_to_sim_time(t, 1.0 / d.rates.control_hz);
+  return t;
+}
+
+int judge(const robot::Description& d, const JudgeArgs& a) {
+  const fs::path run(a.run_dir);
+  const std::vector<soak::PlannedFault> plan = soak::load_plan(a.plan);
+  soak::LogStats log_stats;
+  const soak::Timeline timeline = read_timeline(d, run, a.lockstep, &log_stats);
   const soak::Judgement j = soak::judge(plan, d, timeline);
 
   // Committed transitions: the host's count at its newest checkpoint (written at every stop);
@@ -198,8 +210,10 @@ int judge(const robot::Description& d, const JudgeArgs& a) {
                  ", \"codes\": " + json_codes(u.codes) +
                  ", \"codes_latched\": " + json_codes(u.codes_latched) +
                  ", \"recovered\": " + (u.recovered ? "true" : "false") +
+                 ", \"recovery_s\": " + json_num(u.recovery_s) +
                  ", \"sim_late_ms\": " + json_num(u.sim_late_ms) +
-                 ", \"stall\": " + (u.stall ? "true" : "false") + "}";
+                 ", \"stall\": " + (u.stall ? "true" : "false") +
+                 ", \"ok\": " + (u.ok ? "true" : "false") + "}";
   }
   unplanned += "]";
   std::string violations = "[";
@@ -221,6 +235,12 @@ int judge(const robot::Description& d, const JudgeArgs& a) {
     failures.push_back(lost < 0 ? "no checkpoint: committed transitions unknown"
                                 : std::to_string(lost) + " committed transitions lost");
   if (!all_ok) failures.push_back("an injected fault's reaction or recovery was wrong");
+  if (const auto stuck = std::count_if(j.unplanned.begin(), j.unplanned.end(),
+                                       [](const soak::UnplannedFault& u) { return !u.ok; });
+      stuck != 0) {
+    failures.push_back(std::to_string(stuck) + " unplanned FAULTs not back in RUNNING within " +
+                       json_num(soak::JudgeOptions{}.recovery_deadline_s) + " s");
+  }
   if (resets != 0) failures.push_back("resets_used = " + std::to_string(resets));
   if (injected == 0) failures.push_back("no fault was injected");
   if (timeline.states == 0) failures.push_back("no STATE in the log: nothing was judged");
@@ -261,13 +281,9 @@ int judge(const robot::Description& d, const JudgeArgs& a) {
 }
 
 // Every CTRL_STATUS and OBS between two sim times, one line each, for reading a failed verdict.
-int dump(const robot::Description& d, const std::string& run_dir, double from_s, double to_s) {
-  std::vector<std::string> logs;
-  for (const auto& e : fs::directory_iterator(run_dir))
-    if (e.path().filename().string().rfind("lcm.log", 0) == 0) logs.push_back(e.path().string());
-  std::sort(logs.begin(), logs.end());
-  soak::Timeline t;
-  soak::read_logs(logs, d, d.id, t);
+int dump(const robot::Description& d, const std::string& run_dir, double from_s, double to_s,
+         bool lockstep) {
+  const soak::Timeline t = read_timeline(d, run_dir, lockstep);
   const auto from = soak::wall_time_of(t.sim_clock, from_s);
   const auto to = soak::wall_time_of(t.sim_clock, to_s);
   if (!from) {
@@ -323,12 +339,15 @@ int main(int argc, char** argv) {
   jc->add_option("--seed", ja.seed);
   jc->add_option("--host-restarts", ja.host_restarts);
   jc->add_option("--out", ja.out, "also write the JSON here");
+  jc->add_flag("--lockstep", ja.lockstep, "a lockstep run: judged on the sim clock");
   CLI::App* dc = app.add_subcommand("dump", "print CTRL_STATUS and OBS between two sim times");
   std::string dump_dir;
   double dump_from = 0, dump_to = 0;
+  bool dump_lockstep = false;
   dc->add_option("--run-dir", dump_dir)->required()->check(CLI::ExistingDirectory);
   dc->add_option("--from-s", dump_from, "sim time [s]")->required();
   dc->add_option("--to-s", dump_to, "sim time [s]")->required();
+  dc->add_flag("--lockstep", dump_lockstep, "a lockstep run: times on the sim clock");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -340,7 +359,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "soak_tool plan: %zu faults in %s\n", plan.size(), out.c_str());
       return plan.empty() ? 1 : 0;
     }
-    if (dc->parsed()) return dump(d, dump_dir, dump_from, dump_to);
+    if (dc->parsed()) return dump(d, dump_dir, dump_from, dump_to, dump_lockstep);
     return judge(d, ja);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "soak_tool: %s\n", e.what());

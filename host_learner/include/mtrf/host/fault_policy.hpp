@@ -1,8 +1,9 @@
 #pragma once
 // The host's fault policy (host_learner/config/fault_policy.yaml, docs/safety.md "The host's
 // fault policy"): which FAULTs `train` resets by itself, with a budget of resets per window and
-// a back-off before each. A FAULT with any latched cause outside the reset list stops the run
-// (with what a person must do); so does one more FAULT once the budget is spent.
+// a back-off before each. A FAULT with any latched cause outside the reset list waits for a
+// person to reset it (saying what they must do), or stops the run with `--stop-on-fault`; one
+// more FAULT once the budget is spent stops the run.
 
 #include <chrono>
 #include <cstdint>
@@ -39,6 +40,8 @@ class FaultPolicy {
   std::chrono::milliseconds delay(Clock::time_point now) const;
 
   const std::string& source() const { return source_; }
+  // A FAULT the policy does not reset: wait for a person to reset it (true), or stop the run.
+  bool waits_for_person() const { return waits_for_person_; }
   int budget_resets() const { return budget_resets_; }
 
  private:
@@ -48,6 +51,7 @@ class FaultPolicy {
   std::string source_;
   uint64_t reset_mask_ = 0;            // bit k: code k is reset
   bool motor_command_timeout_ = false;  // motor_fault with only COMMAND_TIMEOUT / DISABLED bits
+  bool waits_for_person_ = true;
   int budget_resets_ = 0;
   double window_s_ = 3600.0;
   double first_s_ = 1.0, max_s_ = 60.0;

@@ -4,6 +4,7 @@
 // It never assumes the robot is healthy: a step that comes back in HOLD is resumed, a FAULT or a
 // silent controller ends the run with a reason. Signs what it sends when given a key.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -76,6 +77,8 @@ struct RobotEnvConfig {
   std::chrono::milliseconds timeout{10'000};  // longest wait for a status or an observation
   LocalRobotFactory local_robot;              // set: the robot is in this process (LCM "memq://")
   LocalRobotSpec local_spec;                  // what local_robot simulates
+  // Set (SIGTERM): ends the waits that have no time limit (an operator's hold), as SessionEnded.
+  const std::atomic<bool>* stop_requested = nullptr;
 };
 
 class RobotEnv {
@@ -87,7 +90,9 @@ class RobotEnv {
   // controller is not RUNNING and its CTRL_STATUS counts at least as many refusals for a bad
   // tag since then as we sent start_session (a key mismatch, said within a second).
   void start_session(int64_t session_id);
-  // The next observation after the last one returned (blocks up to the timeout).
+  // The next observation after the last one returned (blocks up to the timeout). Through an
+  // operator's HOLD (held_by_command) it waits, without a time limit, for their resume; the
+  // host's own lateness (a HOLD not commanded) it resumes at once.
   const observation_t& next_observation();
   // Answers `obs` with `action` (fields other than stamps and session are the caller's).
   void send_action(const observation_t& obs, action_t action);
@@ -135,6 +140,9 @@ class RobotEnv {
   void publish(std::string_view name, const Msg& m);
   template <class Pred>
   void spin_until(Pred pred, const char* waiting_for);
+  void throw_if_stop_requested() const;
+  void announce_operator_hold();
+  void wait_while_held_by_operator();
 
   msg::Layout layout_;
   RobotEnvConfig config_;
@@ -153,6 +161,7 @@ class RobotEnv {
   int64_t command_seq_ = 0;
   int64_t action_seq_ = 0;
   int64_t resumes_ = 0;
+  bool operator_hold_announced_ = false;  // "held by an operator" said once per hold
   LinkCounts link_;
   int64_t bad_tags_ = 0;  // ACTION and COMMAND the controller refused for a bad tag (its count)
   int64_t answered_step_ = -1;  // the observation step our newest action answered (this session)

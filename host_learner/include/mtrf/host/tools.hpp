@@ -26,5 +26,10 @@ namespace mtrf::host {
 
 void add_graph_command(CLI::App& app, std::string default_config_dir);
 void add_reward_command(CLI::App& app, std::string default_config_dir);
+// host_learner operator VERB --robot FILE [--robot-id ID] (--auth-key FILE | --no-auth):
+// a person's hold / resume / estop / reset_fault / shutdown (session 0), resent every 250 ms
+// until CTRL_STATUS shows it done (shutdown: the statuses stop); prints "operator: VERB done:
+// <mode, codes, held, attention>" and exits 0, or says what the controller shows and exits 1.
+void add_operator_command(CLI::App& app);
 
 }  // namespace mtrf::host

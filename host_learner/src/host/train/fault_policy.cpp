@@ -19,25 +19,11 @@ using E = safety_event_t;
 constexpr uint8_t kCommandTimeoutOrOff = (1u << 3) | (1u << 7);
 constexpr int kCodes = 64;  // bits of controller_status_t.fault_bits
 
-// Codes that need a person, never reset by the host (and refused in reset_codes), with what the
-// person must do.
-struct PersonsCode {
-  int16_t code;
-  const char* action;
-};
-constexpr PersonsCode kPersons[] = {
-    {E::CODE_ESTOP, "release the e-stop and reset the fault"},
-    {E::CODE_TEMPERATURE, "let the motor cool and find why it overheated"},
-    {E::CODE_ENCODER_SPIKE, "check the joint's encoder and its cable"},
-    {E::CODE_BUS_OFF, "check the bus wiring and termination"},
-    {E::CODE_MOTOR_FAULT, "check the motor's driver, encoder and supply"},
-    {E::CODE_POSITION_HARD_LIMIT, "bring the joint back inside its range and check why it left it"},
-};
-
+// Codes that need a person (msg::persons_action) are never reset by the host and refused in
+// reset_codes; for any other code outside the reset list the person must look at the robot.
 const char* persons_action(int16_t code) {
-  for (const PersonsCode& p : kPersons)
-    if (p.code == code) return p.action;
-  return "look at the robot";
+  const char* action = msg::persons_action(code);
+  return action != nullptr ? action : "look at the robot";
 }
 
 }  // namespace
@@ -72,10 +58,7 @@ FaultPolicy FaultPolicy::read(FamilyConfig& c) {
       c.fail("reset_codes", name, "not a fault code of docs/safety.md (or motor_command_timeout)");
       continue;
     }
-    const bool persons =
-        std::any_of(std::begin(kPersons), std::end(kPersons),
-                    [&](const PersonsCode& x) { return x.code == code; });
-    if (persons && !simulated_operator) {
+    if (msg::persons_action(code) != nullptr && !simulated_operator) {
       c.fail("reset_codes", name,
              "needs a person (" + std::string(persons_action(code)) + "): the host never resets it");
       continue;
@@ -98,6 +81,7 @@ FaultPolicy FaultPolicy::read(FamilyConfig& c) {
 FaultPolicy FaultPolicy::stop_always() {
   FaultPolicy p;
   p.source_ = "--stop-on-fault";
+  p.waits_for_person_ = false;
   return p;
 }
 

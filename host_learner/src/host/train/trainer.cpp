@@ -75,6 +75,8 @@ class Trainer {
   void begin_session(RobotRun& r);
   void reconnect(RobotRun& r, const RobotError& why);
   void reset_fault(RobotRun& r, const RobotError& why);
+  bool needs_person(RobotRun& r) const;
+  void wait_for_person(RobotRun& r, const RobotError& why);
   std::int64_t replay_transitions();
   bool stop_requested() const { return o_.stop_requested != nullptr && o_.stop_requested->load(); }
   void checkpoint();
@@ -188,6 +190,7 @@ int Trainer::run() {
   env_config.timeout = o_.timeout;
   env_config.key = o_.no_auth ? msg::AuthKey::disabled() : msg::AuthKey::load(o_.key_path);
   env_config.local_robot = o_.local_robot;
+  env_config.stop_requested = o_.stop_requested;
   env_config.local_spec = {(fs::path(o_.source_dir) / family_->robot_file()).string(),
                            (fs::path(o_.source_dir) / family_->scene_file()).string(), o_.seed};
   for (const std::string& id : o_.robots) {
@@ -345,9 +348,14 @@ void Trainer::reconnect(RobotRun& r, const RobotError& why) {
 // budget allows, keep what was learned, wait its back-off for the cause to pass, reset_fault
 // until the controller leaves FAULT, continue the same phase's task in a new session. A
 // controller that faults again before the session starts is judged and reset again; one that
-// stays in FAULT for reconnect_s, or faults for a cause the policy does not reset, stops the run.
+// stays in FAULT for reconnect_s stops the run. A cause the policy does not reset waits for a
+// person (wait_for_person), or stops the run with --stop-on-fault.
 void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
   using Clock = std::chrono::steady_clock;
+  if (needs_person(r)) {
+    wait_for_person(r, why);
+    return;
+  }
   // Throws (the run stops) unless the policy resets the FAULT the controller reports now.
   auto judge = [&](const std::string& what) {
     const auto& st = r.env->status();
@@ -402,6 +410,10 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
           },
           "controller out of FAULT after reset_fault");
       if (stop_requested()) return;  // the run loop stops with the checkpoint above
+      if (not_ours && needs_person(r)) {
+        wait_for_person(r, why);
+        return;
+      }
       if (not_ours) judge(why.what());
       if (r.env->status() && r.env->status()->mode == controller_status_t::MODE_FAULT) {
         const auto& seen = r.env->newest_observation();
@@ -420,10 +432,74 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
       return;
     } catch (const RobotError& e) {
       if (Clock::now() > until || e.kind() == RobotError::Kind::Setup) throw;
+      if (e.kind() == RobotError::Kind::Fault && needs_person(r)) {
+        wait_for_person(r, e);
+        return;
+      }
       if (e.kind() == RobotError::Kind::Fault) judge(e.what());
       next_try = Clock::now();  // faulted again (or silent for a moment): reset again
     }
   }
+}
+
+// A latched cause the fault policy does not reset (an e-stop, a joint past its range, a driver
+// fault, ...), with a policy that waits for a person rather than stopping the run.
+bool Trainer::needs_person(RobotRun& r) const {
+  const auto& st = r.env->status();
+  return fault_policy_.waits_for_person() && st && st->mode == controller_status_t::MODE_FAULT &&
+         !fault_policy_.judge(st->fault_bits, r.env->motor_fault_bits()).reset;
+}
+
+// The FAULT is a person's: keep what was learned, say what they must do (and again every
+// minute), and wait, without a time limit, for them to reset it; then continue the same phase's
+// task in a new session. SIGTERM ends the wait (the run loop stops with the checkpoint).
+void Trainer::wait_for_person(RobotRun& r, const RobotError& why) {
+  using Clock = std::chrono::steady_clock;
+  checkpoint();
+  const auto& st = r.env->status();
+  const std::string needs =
+      st ? fault_policy_.judge(st->fault_bits, r.env->motor_fault_bits()).why : "";
+  std::fprintf(stderr, "train: %s at step %lld: %s; %s: waiting for a person to reset it\n",
+               r.id.c_str(), static_cast<long long>(state_.env_steps), why.what(), needs.c_str());
+  const auto since = Clock::now();
+  auto next_note = since + std::chrono::minutes(1);
+  const auto chunk = std::min<std::chrono::milliseconds>(std::chrono::seconds(5), o_.timeout / 2);
+  for (;;) {
+    if (stop_requested()) return;
+    const auto& s = r.env->status();
+    if (s && s->mode != controller_status_t::MODE_FAULT) break;
+    if (Clock::now() > next_note) {
+      next_note += std::chrono::minutes(1);
+      std::fprintf(stderr, "train: %s still in FAULT after %lld s, waiting for a person: %s\n",
+                   r.id.c_str(),
+                   static_cast<long long>(
+                       std::chrono::duration_cast<std::chrono::seconds>(Clock::now() - since).count()),
+                   s ? s->attention.c_str() : "no CTRL_STATUS");
+    }
+    const auto until = Clock::now() + chunk;
+    try {
+      r.env->wait_until(
+          [&] {
+            const auto& now_st = r.env->status();
+            return stop_requested() || Clock::now() > until ||
+                   (now_st && now_st->mode != controller_status_t::MODE_FAULT);
+          },
+          "CTRL_STATUS while waiting for a person");
+    } catch (const RobotError& e) {
+      if (!e.recoverable()) throw;  // a silent controller may be restarted by that person
+    }
+  }
+  std::fprintf(stderr, "train: %s out of FAULT (reset by a person); continuing\n", r.id.c_str());
+  r.env->clear_fault_record();
+  try {
+    begin_session(r);
+  } catch (const RobotError& e) {
+    if (e.kind() != RobotError::Kind::Fault) throw;
+    reset_fault(r, e);
+    return;
+  }
+  r.phase_step = 0;  // the interrupted phase starts again: its steps were not all learned
+  r.phase_return = 0;
 }
 
 // One policy step, pipelined: the robot executes the action sent at the end of the previous

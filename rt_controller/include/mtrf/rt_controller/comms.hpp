@@ -74,6 +74,7 @@ class Comms {
   void on_command(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void on_mocap(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void publish_event(const safety::Event& e, int64_t utime);
+  std::string attention() const;
   template <class Msg>
   void publish(const std::string& channel, Msg& m);
 

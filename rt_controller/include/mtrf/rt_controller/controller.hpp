@@ -130,6 +130,7 @@ struct StateSnapshot {
   int worst_reply_joint = -1;
   int worst_reply_missing_cycles = 0;
   bool shutdown_requested = false;
+  bool held_by_command = false;  // an operator's HOLD is latched (safety::ModeMachine)
   int64_t commands_refused = 0;
   int64_t last_command_result = 0;  // safety::CommandResult of the newest command
   JointArray<double> q_rad{}, qd_rad_s{}, tau_Nm{}, temperature_C{};

@@ -55,6 +55,10 @@ class ModeMachine {
   int64_t session_id() const { return session_id_; }   // 0: none
   uint64_t fault_bits() const { return fault_bits_; }  // latched causes of FAULT
   bool shutdown_requested() const { return shutdown_requested_; }
+  // A HOLD commanded (an operator's, not the host's lateness) latches until a resume: in HOLD,
+  // in the SAFE_IDLE it decays into and after a FAULT, start_session is refused meanwhile, and
+  // the host waits instead of resuming (docs/safety.md "Holds").
+  bool held_by_command() const { return held_by_command_; }
 
   // INIT -> IDLE once the joints reached home. Ignored in other modes.
   void homing_done_rt(EventList& events);
@@ -91,6 +95,7 @@ class ModeMachine {
   int64_t last_session_id_ = 0;  // session ids must increase: an old session cannot come back
   uint64_t fault_bits_ = 0;
   bool shutdown_requested_ = false;
+  bool held_by_command_ = false;
 };
 
 }  // namespace mtrf::safety
