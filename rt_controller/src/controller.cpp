@@ -48,10 +48,11 @@ ControllerConfig checked(ControllerConfig c, const JointBus& bus) {
                                 std::to_string(c.recovery_limit_scale) + " must be in (0, 1]");
   }
   if (!(c.recovery_timeout_s > 0) || !(c.recovery_start_velocity_max_rad_s >= 0) ||
-      c.startup_enable_timeout_cycles < 100) {
+      c.startup_enable_timeout_cycles < 10 * kEnableRepeatCycles) {
     throw std::invalid_argument(
         "Controller: recovery_timeout_s must be > 0, recovery_start_velocity_max_rad_s >= 0 and "
-        "startup_enable_timeout_cycles >= 100 (ENABLE is repeated every 100 cycles)");
+        "startup_enable_timeout_cycles >= " + std::to_string(10 * kEnableRepeatCycles) +
+        " (ten ENABLE repeats)");
   }
   return c;
 }
@@ -82,6 +83,7 @@ Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gra
       enable_acked_(new bool[n_]()),
       acked_before_read_(new bool[n_]()),
       clean_after_ack_(new bool[n_]()),
+      startup_hold_rad_(n_, 0.0),
       q_(n_, 0.0),
       qd_(n_, 0.0),
       tau_measured_(n_, 0.0),
@@ -146,9 +148,24 @@ void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
     }
   }
   cause_present_ = false;
-  if (step_startup_rt()) return;
-
+  const bool starting = step_startup_rt();
   safety::Event e;
+  // The measurement checks, in start-up too once every joint has answered (before that, a joint
+  // not heard from has no reading to check, and no motor is enabled yet).
+  if (startup_ != Startup::Listening) {
+    if (!hard_.check_rt(q_.data(), qd_.data(), temperature_.data(), e, replied_.get()))
+      fault_rt(e);
+    for (std::size_t b = 0; b < bus_->bus_count(); ++b) {
+      if (bus_->bus(b).state_rt() == hw::BusState::kBusOff) {
+        e = safety::Event{};
+        e.code = safety::FaultCode::BusOff;
+        e.measured = static_cast<double>(b);
+        fault_rt(e);
+      }
+    }
+  }
+  // Start-up judges replies and motor bits itself (step_startup_rt).
+  if (starting) return;
   if (reply_watchdog_.on_cycle_rt(replied_.get(), e) >= 0) fault_rt(e);
   for (std::size_t j = 0; j < n_; ++j) {
     if ((motor_faults_[j] & kBadMotorBits) != 0) {
@@ -160,16 +177,7 @@ void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
       break;
     }
   }
-  if (!hard_.check_rt(q_.data(), qd_.data(), temperature_.data(), e, replied_.get())) fault_rt(e);
   if (deadline_.on_cycle_rt(lateness_ns, e)) fault_rt(e);
-  for (std::size_t b = 0; b < bus_->bus_count(); ++b) {
-    if (bus_->bus(b).state_rt() == hw::BusState::kBusOff) {
-      e = safety::Event{};
-      e.code = safety::FaultCode::BusOff;
-      e.measured = static_cast<double>(b);
-      fault_rt(e);
-    }
-  }
 }
 
 void Controller::begin_enabling_rt() {
@@ -210,14 +218,16 @@ bool Controller::step_startup_rt() {
       bool all_clean = true;
       int first_unclean = -1;
       for (std::size_t j = 0; j < n_; ++j) {
-        if (acked_before_read_[j] && replied_[j])
-          clean_after_ack_[j] = (motor_faults_[j] & kBadMotorBits) == 0;
+        if (acked_before_read_[j] && replied_[j]) {
+          const bool clean = (motor_faults_[j] & kBadMotorBits) == 0;
+          if (clean && !clean_after_ack_[j]) startup_hold_rad_[j] = q_[j];  // held from here
+          clean_after_ack_[j] = clean;
+        }
         if (!clean_after_ack_[j] && first_unclean < 0) first_unclean = static_cast<int>(j);
         all_clean = all_clean && clean_after_ack_[j];
       }
       if (all_clean) {
         reseed_from_measured_rt();
-        hard_.reset_history_rt();  // no checks ran while enabling: no previous position to trust
         startup_ = Startup::Running;
         return true;  // the first normal cycle is the next one, on this cycle's seeded targets
       }
@@ -235,7 +245,7 @@ bool Controller::step_startup_rt() {
         }
         fault_rt(e);
         startup_ = Startup::Failed;
-      } else if (startup_cycles_ % 100 == 0) {
+      } else if (startup_cycles_ % kEnableRepeatCycles == 0) {
         bus_->broadcast_rt(hw::protocol::Verb::kEnable);  // lost acks or re-latched: ask again
       }
       return true;
@@ -426,11 +436,25 @@ void Controller::step_recovery_rt(LimiterResult r) {
 void Controller::compute_torques_rt() {
   const safety::Mode mode = modes_.mode();
   if (startup_ != Startup::Running) {
+    // Zero torque, but a joint whose motor applies commands already (enabled, replied clean) is
+    // held where it was then, with gravity feed-forward, while the others are enabled (damped
+    // only while a FAULT damps): an arm joint does not sag under its own weight meanwhile.
+    const bool damp = mode == safety::Mode::Fault && fault_damping_;
     for (std::size_t j = 0; j < n_; ++j) {
-      commands_[j] = hw::JointCommand{q_[j], 0.0, 0.0, 0.0, 0.0};
-      tau_[j] = 0.0;
+      const JointConfig& jc = config_.joints[j];
+      const bool held = startup_ == Startup::Enabling && clean_after_ack_[j];
+      tau_[j] = !held ? 0.0
+                : damp ? -jc.kd_Nm_s_per_rad * qd_[j]
+                       : jc.kp_Nm_per_rad * (startup_hold_rad_[j] - q_[j]) -
+                             jc.kd_Nm_s_per_rad * qd_[j] + (jc.arm ? tau_g_[j] : 0.0);
     }
-    torque_.reset_rt(tau_.data());
+    torque_.clamp_rt(tau_.data(), mode, events_);
+    for (std::size_t j = 0; j < n_; ++j) {
+      const bool held = startup_ == Startup::Enabling && clean_after_ack_[j];
+      if (!held) tau_[j] = 0.0;  // a motor not yet applying commands gets none
+      commands_[j] = hw::JointCommand{held ? startup_hold_rad_[j] : q_[j], 0.0, 0.0, 0.0, tau_[j]};
+    }
+    torque_.reset_rt(tau_.data());  // the rate limit goes on from what was sent
     return;
   }
   if (mode == safety::Mode::Fault && fault_damping_) {
@@ -517,6 +541,7 @@ void Controller::step_rt(int64_t now_ns, int64_t lateness_ns) noexcept {
       state_.worst_reply_joint >= 0 ? reply_watchdog_.missing_cycles(state_.worst_reply_joint) : 0;
   state_.shutdown_requested = modes_.shutdown_requested();
   state_.held_by_command = modes_.held_by_command();
+  state_.motors_enabled = startup_ == Startup::Running;
   state_.commands_refused = commands_refused_;
   state_.last_command_result = last_command_result_;
   for (std::size_t j = 0; j < n_; ++j) {

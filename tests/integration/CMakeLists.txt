@@ -97,14 +97,21 @@ target_compile_definitions(datagram_loss_tests PRIVATE
 target_link_libraries(datagram_loss_tests PRIVATE mtrf::host mtrf::sac)
 add_dependencies(datagram_loss_tests datagram_relay)
 
-# The soak (issue 8): scripts/soak's fault plan and judge (soak/), and a 2-minute
-# realtime soak with random faults that must end with no violation, no lost transition and every
-# injected fault's reaction right. Realtime: never next to other tests.
+# The soak: scripts/soak's fault plan and judge (soak/), and 2-minute soaks with random faults
+# that must end with no violation, no lost transition and every fault's reaction and recovery
+# right: the arm pincer in realtime (never next to other tests), and the hand-arm robot on
+# basketball in lockstep (2 minutes of robot time, about 20 s here).
 add_subdirectory(soak)
 add_test(NAME Soak.TwoMinutesOfRandomFaultsNoViolationNothingLostEveryReactionRight
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns-run ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.sh)
 set_tests_properties(Soak.TwoMinutesOfRandomFaultsNoViolationNothingLostEveryReactionRight PROPERTIES
   LABELS "integration;soak" TIMEOUT 400 RUN_SERIAL TRUE ENVIRONMENT "BUILD_DIR=${PROJECT_BINARY_DIR}"
+  SKIP_REGULAR_EXPRESSION "SKIP:")
+add_test(NAME Soak.HandArmLockstepTwoMinutesOfRandomFaultsEveryReactionRight
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns-run ${CMAKE_CURRENT_SOURCE_DIR}/soak_test.sh)
+set_tests_properties(Soak.HandArmLockstepTwoMinutesOfRandomFaultsEveryReactionRight PROPERTIES
+  LABELS "integration;soak" TIMEOUT 400
+  ENVIRONMENT "BUILD_DIR=${PROJECT_BINARY_DIR};SOAK_FAMILY=basketball;SOAK_LOCKSTEP=1;SOAK_SEED=2"
   SKIP_REGULAR_EXPRESSION "SKIP:")
 
 # The controller SIGKILLed while RUNNING in realtime: every motor latches its 25 ms command

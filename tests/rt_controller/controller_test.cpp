@@ -72,13 +72,14 @@ bool any_torque_commanded(const StateSnapshot& s, std::size_t n) {
 
 // Fault: a motor acknowledges ENABLE, and its replies after the ack still carry a latched
 // COMMAND_TIMEOUT (the race seen after a controller restart: the ack alone is not the motor's
-// state). Expected: the controller stays in start-up (zero commands) instead of going on and
-// faulting; its repeated ENABLE (every 100 cycles) clears the latch, it leaves start-up only on
-// a clean reply from every joint, then homes to IDLE with no fault. Deadline: start-up over
-// within 2 ENABLE repeats (200 cycles) of the latch.
+// state). Expected: the controller stays in start-up instead of going on and faulting; that
+// joint gets no torque while its replies carry the latch, the others are held meanwhile; the
+// ENABLE repeated every kEnableRepeatCycles clears the latch, and start-up ends only on a clean
+// reply from every joint, then homes to IDLE with no fault. Deadline: start-up over within 3
+// ENABLE repeats (30 cycles) of the latch.
 TEST(ControllerStartup, WaitsForACleanReplyAfterTheEnableAckNotForTheAckAlone) {
   LoopbackRig rig;
-  rig.q[0] = 0.2;  // away from home: the first normal cycle commands a torque
+  rig.q[0] = 0.2;  // away from home
   const int enabled_at = cycles_until_all_enabled(rig, 100);
   ASSERT_GT(enabled_at, 0);
   constexpr int kJoint = 5;
@@ -86,15 +87,19 @@ TEST(ControllerStartup, WaitsForACleanReplyAfterTheEnableAckNotForTheAckAlone) {
   int left_startup = -1;
   for (int i = 1; i <= 300 && left_startup < 0; ++i) {
     rig.cycle();
-    if (any_torque_commanded(rig.state(), rig.n)) {
+    const StateSnapshot& s = rig.state();
+    if ((s.motor_faults[kJoint] & hw::protocol::fault::kLatchedMask) != 0) {
+      ASSERT_EQ(s.tau_command_Nm[kJoint], 0.0) << "a torque to a motor reporting its latch";
+      ASSERT_FALSE(s.motors_enabled) << "start-up over while a joint reported its latch";
+    }
+    if (s.motors_enabled) {
       left_startup = i;
       // Leaving start-up, the controller has seen this joint's motor applying commands again.
-      EXPECT_EQ(rig.state().motor_faults[kJoint] & hw::protocol::fault::kLatchedMask, 0);
+      EXPECT_EQ(s.motor_faults[kJoint] & hw::protocol::fault::kLatchedMask, 0);
     }
   }
   ASSERT_GT(left_startup, 0) << "never left start-up";
-  EXPECT_LE(left_startup, 200);
-  EXPECT_GE(left_startup, 50) << "left start-up while the joint still reported its latch";
+  EXPECT_LE(left_startup, 3 * kEnableRepeatCycles);
   const auto events = rig.events();
   EXPECT_FALSE(has_event(events, FaultCode::MotorFault));
   EXPECT_NE(rig.mode(), Mode::Fault);
@@ -163,7 +168,8 @@ TEST(ControllerStartup, FaultsNamingTheJointWhenItsRepliesNeverComeCleanAfterEna
   for (int i = 1; i <= 1200 && faulted_at < 0; ++i) {
     rig.cycle();
     if (enabled_at < 0 && rig.firmware->enabled(0)) enabled_at = i;
-    ASSERT_FALSE(any_torque_commanded(rig.state(), rig.n)) << "a normal cycle at " << i;
+    ASSERT_FALSE(rig.state().motors_enabled) << "a normal cycle at " << i;
+    ASSERT_EQ(rig.state().tau_command_Nm[kJoint], 0.0) << "a torque to the joint never enabled";
     if (rig.mode() == Mode::Fault) faulted_at = i;
   }
   ASSERT_GT(enabled_at, 0);
@@ -538,6 +544,77 @@ struct GravityRig {
   }
   int64_t seq = 0;
 };
+
+// Fault: one motor never enables at start-up (its over-temperature cause persists), on a robot
+// with gravity. Expected: during the bounded wait for it (startup_enable_timeout_cycles) every
+// other joint, whose motor applies commands, is held where it was when it did, with gravity
+// feed-forward: from the cycle the others are enabled no arm joint moves more than 0.1 rad (the
+// torque-rate limit builds the shoulder's ~22 N·m in ~30 ms, while it sags) and, by the FAULT,
+// every arm joint is back within 0.01 rad of where it was (unheld, the arm falls to its stops);
+// the joint that never enabled gets no torque; then FAULT motor_fault naming it.
+TEST(ControllerStartup, JointsAlreadyEnabledAreHeldAgainstGravityWhileAnotherIsEnabled) {
+  GravityRig g;
+  LoopbackRig& rig = g.rig;
+  rig.controller = std::make_unique<Controller>(rig.config, *rig.joint_bus, g.gravity, rig.channels);
+  rig.plant_gravity = &g.plant_gravity;
+  rig.q = rig.home();
+  constexpr int kJoint = 9;  // a finger
+  remake_firmware(rig, kJoint);
+  std::vector<double> q_enabled;  // q when every other motor was enabled
+  double worst_arm_move_rad = 0;
+  int faulted_at = -1;
+  for (int i = 1; i <= 1500 && faulted_at < 0; ++i) {
+    rig.cycle();
+    ASSERT_EQ(rig.state().tau_command_Nm[kJoint], 0.0) << "a torque to the joint never enabled";
+    if (q_enabled.empty()) {
+      bool others = true;
+      for (std::size_t j = 0; j < rig.n; ++j)
+        others = others && (static_cast<int>(j) == kJoint || rig.firmware->enabled(static_cast<int>(j)));
+      if (others) q_enabled = rig.q;
+      continue;
+    }
+    for (std::size_t j = 0; j < rig.n; ++j) {
+      if (rig.description.joints[j].kind == robot::JointKind::arm)
+        worst_arm_move_rad = std::max(worst_arm_move_rad, std::abs(rig.q[j] - q_enabled[j]));
+    }
+    if (rig.mode() == Mode::Fault) faulted_at = i;
+  }
+  ASSERT_FALSE(q_enabled.empty()) << "the other motors never enabled";
+  ASSERT_GT(faulted_at, 0) << "start-up waited forever";
+  EXPECT_LT(worst_arm_move_rad, 0.1);
+  for (std::size_t j = 0; j < rig.n; ++j) {
+    if (rig.description.joints[j].kind == robot::JointKind::arm) {
+      EXPECT_LT(std::abs(rig.q[j] - q_enabled[j]), 0.01) << rig.description.joints[j].name;
+    }
+  }
+  const auto events = rig.events();
+  const auto e = std::find_if(events.begin(), events.end(),
+                              [](const auto& x) { return x.code == FaultCode::MotorFault; });
+  ASSERT_NE(e, events.end());
+  EXPECT_EQ(e->joint, kJoint);
+}
+
+// Fault: a joint is past its hard range at power-on. Expected: the range check is armed in
+// start-up: FAULT position_hard_limit naming that joint within the cycle after every joint has
+// answered (listening is startup_listen_cycles = 5 cycles), before homing ever drives it.
+TEST(ControllerStartup, AJointPastItsRangeAtPowerOnFaultsBeforeItIsDriven) {
+  LoopbackRig rig;
+  constexpr int kJoint = 8;
+  rig.q[kJoint] = rig.description.joints[kJoint].limits.position_max_rad + 0.05;
+  int faulted_at = -1;
+  for (int i = 1; i <= 100 && faulted_at < 0; ++i) {
+    rig.cycle();
+    if (rig.mode() == Mode::Fault) faulted_at = i;
+  }
+  ASSERT_GT(faulted_at, 0) << "homed a joint that was past its range";
+  EXPECT_LE(faulted_at, rig.config.startup_listen_cycles + 3);
+  const auto events = rig.events();
+  const auto e = std::find_if(events.begin(), events.end(), [](const auto& x) {
+    return x.code == FaultCode::PositionHardLimit;
+  });
+  ASSERT_NE(e, events.end());
+  EXPECT_EQ(e->joint, kJoint);
+}
 
 TEST(ControllerWorkspace, FaultsWhenTheMeasuredEndEffectorLeavesTheBox) {
   GravityRig g;

@@ -14,10 +14,13 @@
 // not trusted), RECOVERING (reset_fault with only the EE outside the box) moves home slowly
 // with gravity feed-forward and every check but the workspace box armed, then goes IDLE.
 //
-// Start-up (docs/can_protocol.md §8): zero commands until every joint replied, ENABLE, then
-// normal cycles only once every joint acknowledged ENABLE *and* sent a reply without fault bits
-// after that acknowledgement (bounded: FAULT naming the joint if not within
-// startup_enable_timeout_cycles). reset_fault goes through the same ENABLE step. step_rt()
+// Start-up (docs/can_protocol.md §8): zero commands until every joint replied, ENABLE (repeated
+// every kEnableRepeatCycles), then normal cycles only once every joint acknowledged ENABLE *and*
+// sent a reply without fault bits after that acknowledgement (bounded: FAULT naming the joint if
+// not within startup_enable_timeout_cycles). Meanwhile a joint whose motor already applies
+// commands is held where it was then (or damped while a FAULT damps), and every measurement
+// check (hard range, velocity, temperature, encoder plausibility, bus-off) is armed from the
+// cycle every joint has answered. reset_fault goes through the same ENABLE step. step_rt()
 // allocates nothing, takes no lock, logs nothing and does no I/O other than the bus
 // (tests/rt_controller counts allocations over 10 000 cycles).
 
@@ -39,6 +42,10 @@
 namespace mtrf::rt {
 
 inline constexpr int kMaxJoints = 64;  // capacity of the fixed-size exchange structs
+
+// Start-up: ENABLE is broadcast again every this many cycles until every joint is enabled
+// (a lost acknowledgement, or a latch that came back, costs 10 ms, not 100).
+inline constexpr int kEnableRepeatCycles = 10;
 
 // Reply fault bits that mean the motor is not applying our commands (docs/can_protocol.md §7),
 // and those of them that say nothing is wrong with the drive (it timed out on a command gap, or
@@ -131,6 +138,7 @@ struct StateSnapshot {
   int worst_reply_missing_cycles = 0;
   bool shutdown_requested = false;
   bool held_by_command = false;  // an operator's HOLD is latched (safety::ModeMachine)
+  bool motors_enabled = false;   // start-up is over: every motor enabled and replying clean
   int64_t commands_refused = 0;
   int64_t last_command_result = 0;  // safety::CommandResult of the newest command
   JointArray<double> q_rad{}, qd_rad_s{}, tau_Nm{}, temperature_C{};
@@ -226,6 +234,7 @@ class Controller {
   std::unique_ptr<bool[]> enable_acked_;
   std::unique_ptr<bool[]> acked_before_read_;  // enable_acked_ as it was before this cycle's read
   std::unique_ptr<bool[]> clean_after_ack_;    // newest reply after the ack had no fault bit
+  std::vector<double> startup_hold_rad_;       // where an enabled joint is held during start-up
   std::vector<double> q_, qd_, tau_measured_, temperature_;
   std::vector<double> hold_target_;    // the target in every mode but RUNNING
   std::vector<double> action_target_;  // the newest accepted action's targets (soft-clamped)
