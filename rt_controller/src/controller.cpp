@@ -437,12 +437,13 @@ void Controller::compute_torques_rt() {
   const safety::Mode mode = modes_.mode();
   if (startup_ != Startup::Running) {
     // Zero torque, but a joint whose motor applies commands already (enabled, replied clean) is
-    // held where it was then, with gravity feed-forward, while the others are enabled (damped
-    // only while a FAULT damps): an arm joint does not sag under its own weight meanwhile.
+    // held where it was then, with gravity feed-forward, while the others are enabled and after
+    // a start-up that failed on them (damped only while a FAULT damps): an arm joint does not
+    // sag under its own weight meanwhile. (Listening: no joint is clean yet.)
     const bool damp = mode == safety::Mode::Fault && fault_damping_;
     for (std::size_t j = 0; j < n_; ++j) {
       const JointConfig& jc = config_.joints[j];
-      const bool held = startup_ == Startup::Enabling && clean_after_ack_[j];
+      const bool held = clean_after_ack_[j];
       tau_[j] = !held ? 0.0
                 : damp ? -jc.kd_Nm_s_per_rad * qd_[j]
                        : jc.kp_Nm_per_rad * (startup_hold_rad_[j] - q_[j]) -
@@ -450,7 +451,7 @@ void Controller::compute_torques_rt() {
     }
     torque_.clamp_rt(tau_.data(), mode, events_);
     for (std::size_t j = 0; j < n_; ++j) {
-      const bool held = startup_ == Startup::Enabling && clean_after_ack_[j];
+      const bool held = clean_after_ack_[j];
       if (!held) tau_[j] = 0.0;  // a motor not yet applying commands gets none
       commands_[j] = hw::JointCommand{held ? startup_hold_rad_[j] : q_[j], 0.0, 0.0, 0.0, tau_[j]};
     }

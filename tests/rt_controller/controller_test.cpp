@@ -551,7 +551,8 @@ struct GravityRig {
 // feed-forward: from the cycle the others are enabled no arm joint moves more than 0.1 rad (the
 // torque-rate limit builds the shoulder's ~22 N·m in ~30 ms, while it sags) and, by the FAULT,
 // every arm joint is back within 0.01 rad of where it was (unheld, the arm falls to its stops);
-// the joint that never enabled gets no torque; then FAULT motor_fault naming it.
+// the joint that never enabled gets no torque; then FAULT motor_fault naming it, and the others
+// stay held (0.5 s after it, still within 0.01 rad).
 TEST(ControllerStartup, JointsAlreadyEnabledAreHeldAgainstGravityWhileAnotherIsEnabled) {
   GravityRig g;
   LoopbackRig& rig = g.rig;
@@ -582,6 +583,7 @@ TEST(ControllerStartup, JointsAlreadyEnabledAreHeldAgainstGravityWhileAnotherIsE
   ASSERT_FALSE(q_enabled.empty()) << "the other motors never enabled";
   ASSERT_GT(faulted_at, 0) << "start-up waited forever";
   EXPECT_LT(worst_arm_move_rad, 0.1);
+  rig.run_for(0.5);  // the FAULT keeps holding them
   for (std::size_t j = 0; j < rig.n; ++j) {
     if (rig.description.joints[j].kind == robot::JointKind::arm) {
       EXPECT_LT(std::abs(rig.q[j] - q_enabled[j]), 0.01) << rig.description.joints[j].name;
