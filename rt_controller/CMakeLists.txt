@@ -11,7 +11,8 @@ add_library(mtrf_rt_controller
   src/cycle_stats.cpp
   src/inbound.cpp
   src/rt_setup.cpp
-  src/run_loop.cpp)
+  src/run_loop.cpp
+  src/service_notify.cpp)
 add_library(mtrf::rt_controller ALIAS mtrf_rt_controller)
 target_include_directories(mtrf_rt_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mtrf_rt_controller

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "mtrf/rt_controller/deadline_clock.hpp"
+#include "mtrf/rt_controller/service_notify.hpp"
 
 namespace mtrf::rt {
 namespace {
@@ -94,7 +95,11 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
                    ? " (running anyway; --require-rt refuses)"
                    : "");
 
-  // Comms side on this thread, paced by the wall clock.
+  // Comms side on this thread, paced by the wall clock; systemd hears that the loop runs, and
+  // its watchdog is pinged only while the RT loop's cycles advance.
+  ServiceNotifier service;
+  if (rt_status.load() == 1) service.ready();
+  bool said_stopping = false;
   const int64_t status_ns = 1'000'000'000LL / d.rates.status_hz;
   const int64_t policy_ns = 1'000'000'000LL / d.rates.policy_hz;
   int64_t next_status = monotonic_now_ns() + status_ns;
@@ -110,6 +115,11 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
     if (now >= next_policy) {
       comms.publish_observation(now);
       next_policy += policy_ns;
+    }
+    service.alive(cycles.load(std::memory_order_relaxed), std::chrono::steady_clock::now());
+    if (!said_stopping && stop.load(std::memory_order_relaxed)) {
+      service.stopping();
+      said_stopping = true;
     }
   }
   rt.join();

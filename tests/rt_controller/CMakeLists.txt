@@ -14,6 +14,7 @@ target_include_directories(rt_limiter_alloc_tests PRIVATE
 # ---- RT infrastructure, configuration check, controller (lead) ---------------------------------
 mtrf_add_gtest(rt_infrastructure_tests
   SOURCES spsc_test.cpp cycle_stats_test.cpp inbound_test.cpp deadline_clock_test.cpp
+          service_notify_test.cpp
   LIBS mtrf::rt_controller
   LABELS unit)
 add_test(NAME RtController.CheckConfigAcceptsTheDefaultThreeBusLayout
