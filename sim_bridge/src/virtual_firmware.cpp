@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -106,7 +107,8 @@ int VirtualFirmware::receive_rt(double now_s) {
       ++accepted;
       ++commands_received_;
       const auto& group = layout_->buses[b].groups[static_cast<std::size_t>(r.group)];
-      answer_[b][static_cast<std::size_t>(r.group)] = 1;
+      uint8_t& owed = answer_[b][static_cast<std::size_t>(r.group)];
+      if (owed < UINT8_MAX) ++owed;
       for (uint16_t j : group.joints) {
         last_command_s_[j] = now_s;
         have_command_[j] = 1;
@@ -162,18 +164,20 @@ void VirtualFirmware::reply_rt(const double* q_rad, const double* qd_rad_s, cons
   for (std::size_t b = 0; b < buses_.size(); ++b) {
     const auto& groups = layout_->buses[b].groups;
     for (std::size_t g = 0; g < groups.size(); ++g) {
-      if (!reply_all && answer_[b][g] == 0) continue;
+      const int owed = reply_all ? std::max<int>(1, answer_[b][g]) : answer_[b][g];
       answer_[b][g] = 0;
-      for (uint16_t j : groups[g].joints) {
-        replies_[j].faults = static_cast<uint8_t>(faults_[j] | saturated_[j]);
-        replies_[j].counter = ++counter_[j];
-        saturated_[j] = 0;
+      for (int k = 0; k < owed; ++k) {  // one reply per command, each with its own counter
+        for (uint16_t j : groups[g].joints) {
+          replies_[j].faults = static_cast<uint8_t>(faults_[j] | saturated_[j]);
+          replies_[j].counter = ++counter_[j];
+        }
+        if (hw::encode_reply_rt(*layout_, b, g, replies_, f) == hw::EncodeStatus::kNonFinite) {
+          ++frames_refused_;
+          continue;
+        }
+        buses_[b]->send_rt(f);
       }
-      if (hw::encode_reply_rt(*layout_, b, g, replies_, f) == hw::EncodeStatus::kNonFinite) {
-        ++frames_refused_;
-        continue;
-      }
-      buses_[b]->send_rt(f);
+      for (uint16_t j : groups[g].joints) saturated_[j] = 0;
     }
     buses_[b]->flush_rt();
   }

@@ -149,6 +149,32 @@ TEST_F(VirtualFirmwareTest, RepliesToEachCommandedGroupWithARollingCounterAndAck
   EXPECT_TRUE(decoder.decode_rt(f, replies).ok());
 }
 
+// Protocol §6: a reply to every command. Two commands of a group arriving in one period (a
+// delayed frame released with the next one) get two replies, with consecutive counters, so the
+// controller's decoder accepts both.
+TEST_F(VirtualFirmwareTest, TwoCommandsInOnePeriodGetTwoReplies) {
+  manage(hw::protocol::Verb::kEnable);
+  fw->receive_rt(0.0);
+  command({0.0, 0.0, 0.0, 0.0, 0.0});
+  command({0.0, 0.0, 0.0, 0.0, 0.0});
+  fw->receive_rt(0.001);
+  fw->reply_rt(q.data(), qd.data(), tau.data(), false);
+  hw::ReplyDecoder decoder(layout, 0);
+  std::vector<hw::JointReply> replies(n);
+  hw::Frame f;
+  int frames = 0;
+  while (ctrl[0]->receive_rt(f) == hw::RxResult::kFrame) {
+    if (f.id() >= hw::protocol::kManagementAckBase) continue;
+    ASSERT_TRUE(decoder.decode_rt(f, replies).ok()) << "reply " << frames;
+    ++frames;
+  }
+  EXPECT_EQ(frames, 2);
+  // No command, no reply.
+  fw->receive_rt(0.002);
+  fw->reply_rt(q.data(), qd.data(), tau.data(), false);
+  EXPECT_EQ(ctrl[0]->receive_rt(f), hw::RxResult::kEmpty);
+}
+
 TEST_F(VirtualFirmwareTest, OverheatingLatchesZeroTorqueAndRefusesEnableWhileHot) {
   // A motor rated 50 °C holding its full torque settles at 25 + 40 = 65 °C: it must cut out.
   FirmwareConfig hot;

@@ -104,7 +104,9 @@ class VirtualFirmware {
   std::vector<double> spike_;
   std::vector<double> temperature_;
   std::vector<uint8_t> counter_;
-  std::vector<std::vector<uint8_t>> answer_;  // per bus, per group: a command arrived
+  // Per bus, per group: commands received since the last reply_rt, each owed its own reply
+  // (docs/can_protocol.md §6: a reply to every command).
+  std::vector<std::vector<uint8_t>> answer_;
   uint64_t commands_received_ = 0;
   uint64_t frames_refused_ = 0;
 };
