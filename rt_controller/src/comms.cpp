@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "mtrf/hw/budget.hpp"
@@ -232,6 +233,9 @@ void Comms::collect() {
   safety::Event e;
   const int64_t utime = msg::utime_now();
   while (channels_->events.pop(e)) publish_event(e, utime);
+  // The cycles before a FAULT, for reading it later (docs/safety.md "Reading a FAULT").
+  if (channels_->fault_record.read(fault_record_))
+    std::fprintf(stderr, "rt_controller: %s", format_fault_record(fault_record_, *d_).c_str());
 }
 
 void Comms::publish_status(int64_t now_ns) {

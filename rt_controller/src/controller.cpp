@@ -555,8 +555,11 @@ void Controller::step_rt(int64_t now_ns, int64_t lateness_ns) noexcept {
     state_.motor_faults[j] = motor_faults_[j];
   }
   state_.n_buses = static_cast<int>(bus_->bus_count());
+  uint64_t tx = 0, rx = 0;
   for (std::size_t b = 0; b < bus_->bus_count(); ++b) {
     const hw::BusStats st = bus_->bus(b).stats_rt();
+    tx += st.tx_frames;
+    rx += st.rx_frames;
     const BusCounters& c = bus_->counters(b);
     BusSnapshot& out = state_.buses[b];
     out.state = static_cast<uint8_t>(bus_->bus(b).state_rt());
@@ -565,7 +568,30 @@ void Controller::step_rt(int64_t now_ns, int64_t lateness_ns) noexcept {
     out.errors = st.error_frames + st.tx_queue_full + st.io_errors + c.decode_errors + c.tx_errors;
   }
   channels_->state.write(state_);
+  record_cycle_rt(lateness_ns, tx, rx);
   flush_events_rt();
+}
+
+void Controller::record_cycle_rt(int64_t lateness_ns, uint64_t tx_frames, uint64_t rx_frames) {
+  CycleRecord r;
+  r.cycle = cycle_;
+  for (std::size_t j = 0; j < n_ && j < 64; ++j)
+    if (replied_[j]) r.replied_mask |= uint64_t{1} << j;
+  r.tx_frames = static_cast<uint32_t>(tx_frames - tx_total_);
+  r.rx_frames = static_cast<uint32_t>(rx_frames - rx_total_);
+  tx_total_ = tx_frames;
+  rx_total_ = rx_frames;
+  r.late_us = static_cast<int32_t>(lateness_ns / 1000);
+  r.mode = static_cast<int8_t>(modes_.mode());
+  recorder_.add_rt(r);
+  const bool fault = modes_.mode() == safety::Mode::Fault;
+  if (fault && !fault_recorded_) {
+    fault_record_.fault_cycle = cycle_;
+    fault_record_.fault_bits = modes_.fault_bits();
+    recorder_.copy_rt(fault_record_);
+    channels_->fault_record.write(fault_record_);
+  }
+  fault_recorded_ = fault;
 }
 
 }  // namespace mtrf::rt

@@ -234,6 +234,37 @@ TEST_F(RunningController, FollowsTheSessionsTargetsWithinLimits) {
   EXPECT_EQ(rig.state().action_seq_applied, seq - 1);
 }
 
+// Fault: every frame lost both ways (a cable pulled) while RUNNING. Expected: FAULT
+// reply_timeout after reply_missing_cycles (5) cycles, and the controller hands the comms thread
+// the record of the cycles before it (cycle_record.hpp): the last 5 show no joint's reply and
+// no frame in, while the commands still went out every cycle; the log text names the joints.
+TEST_F(RunningController, AFaultHandsOverTheRecordOfTheCyclesBeforeIt) {
+  rig.run_for(0.3);
+  rig.frames_lost = true;
+  ASSERT_GT(rig.run_until([&] { return rig.mode() == Mode::Fault; }, 0.1), 0.0);
+  FaultRecord r;
+  ASSERT_TRUE(rig.channels.fault_record.read(r));
+  EXPECT_EQ(r.count, kRecordCycles);
+  EXPECT_NE(r.fault_bits & safety::fault_bit(FaultCode::ReplyTimeout), 0U);
+  const CycleRecord& last = r.cycles[kRecordCycles - 1];
+  EXPECT_EQ(last.cycle, r.fault_cycle);
+  int silent = 0;
+  for (int k = kRecordCycles - 1; k >= 0 && r.cycles[static_cast<std::size_t>(k)].replied_mask == 0; --k)
+    ++silent;
+  EXPECT_EQ(silent, rig.config.reply_missing_cycles);
+  for (int k = kRecordCycles - silent; k < kRecordCycles; ++k) {
+    EXPECT_EQ(r.cycles[static_cast<std::size_t>(k)].rx_frames, 0U);
+    EXPECT_GT(r.cycles[static_cast<std::size_t>(k)].tx_frames, 0U) << "commands still sent";
+  }
+  const CycleRecord& before = r.cycles[static_cast<std::size_t>(kRecordCycles - silent - 1)];
+  EXPECT_EQ(before.replied_mask, (uint64_t{1} << rig.n) - 1) << "every joint replied before";
+  const std::string text = format_fault_record(r, rig.description);
+  EXPECT_NE(text.find("5 with a joint's reply missing"), std::string::npos) << text;
+  EXPECT_NE(text.find("no reply from " + rig.description.joints[0].name), std::string::npos)
+      << text;
+  EXPECT_FALSE(rig.channels.fault_record.read(r)) << "one record per FAULT";
+}
+
 TEST_F(RunningController, FrozenJointsKeepTheirTargets) {
   std::vector<double> target = rig.home();
   for (std::size_t j = 0; j < rig.n; ++j) target[j] += 0.1;

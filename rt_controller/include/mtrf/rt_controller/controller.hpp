@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "mtrf/hw/codec.hpp"
+#include "mtrf/rt_controller/cycle_record.hpp"
 #include "mtrf/rt_controller/cycle_stats.hpp"
 #include "mtrf/rt_controller/gravity.hpp"
 #include "mtrf/rt_controller/joint_bus.hpp"
@@ -154,6 +155,7 @@ struct ControllerChannels {
   Mailbox<StateSnapshot> state;       // RT -> comms
   Ring<safety::Event, 256> events;    // RT -> comms
   Ring<CycleSample, 4096> samples;    // RT loop -> comms
+  Mailbox<FaultRecord> fault_record;  // RT -> comms: the cycles before each FAULT (cycle_record.hpp)
 };
 
 class Controller {
@@ -185,6 +187,7 @@ class Controller {
 
   void read_and_check_rt(int64_t now_ns, int64_t lateness_ns);
   bool step_startup_rt();  // true while start-up goes on (no normal checks this cycle)
+  void record_cycle_rt(int64_t lateness_ns, uint64_t tx_frames, uint64_t rx_frames);
   void begin_enabling_rt();
   void update_model_rt();
   safety::ResetCheck reset_check_rt() const;
@@ -235,6 +238,10 @@ class Controller {
   std::unique_ptr<bool[]> acked_before_read_;  // enable_acked_ as it was before this cycle's read
   std::unique_ptr<bool[]> clean_after_ack_;    // newest reply after the ack had no fault bit
   std::vector<double> startup_hold_rad_;       // where an enabled joint is held during start-up
+  CycleRecorder recorder_;
+  FaultRecord fault_record_;  // the copy handed to comms at a FAULT's start
+  bool fault_recorded_ = false;
+  uint64_t tx_total_ = 0, rx_total_ = 0;  // frames over every bus, as of the previous cycle
   std::vector<double> q_, qd_, tau_measured_, temperature_;
   std::vector<double> hold_target_;    // the target in every mode but RUNNING
   std::vector<double> action_target_;  // the newest accepted action's targets (soft-clamped)
