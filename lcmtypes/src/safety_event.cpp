@@ -37,6 +37,7 @@ const char* safety_code_name(int16_t code) {
     case E::CODE_MOCAP_STALE: return "mocap_stale";
     case E::CODE_MESSAGE_REJECTED: return "message_rejected";
     case E::CODE_ENCODER_SPIKE: return "encoder_spike";
+    case E::CODE_HOMING_TIMEOUT: return "homing_timeout";
     default: return "unknown";
   }
 }
@@ -51,6 +52,7 @@ const char* persons_action(int16_t code) {
     case E::CODE_MOTOR_FAULT: return "check the motor's driver, encoder and supply";
     case E::CODE_POSITION_HARD_LIMIT:
       return "bring the joint back inside its range and check why it left it";
+    case E::CODE_HOMING_TIMEOUT: return "free the joint from what blocks it and reset the fault";
     default: return nullptr;
   }
 }

@@ -47,10 +47,12 @@ ControllerConfig checked(ControllerConfig c, const JointBus& bus) {
     throw std::invalid_argument("Controller: recovery_limit_scale " +
                                 std::to_string(c.recovery_limit_scale) + " must be in (0, 1]");
   }
-  if (!(c.recovery_timeout_s > 0) || !(c.recovery_start_velocity_max_rad_s >= 0) ||
+  if (!(c.recovery_timeout_s > 0) || !(c.homing_timeout_s > 0) ||
+      !(c.recovery_start_velocity_max_rad_s >= 0) ||
       c.startup_enable_timeout_cycles < 10 * kEnableRepeatCycles) {
     throw std::invalid_argument(
-        "Controller: recovery_timeout_s must be > 0, recovery_start_velocity_max_rad_s >= 0 and "
+        "Controller: recovery_timeout_s and homing_timeout_s must be > 0, "
+        "recovery_start_velocity_max_rad_s >= 0 and "
         "startup_enable_timeout_cycles >= " + std::to_string(10 * kEnableRepeatCycles) +
         " (ten ENABLE repeats)");
   }
@@ -405,6 +407,20 @@ void Controller::choose_limiter_target_rt() {
       for (std::size_t j = 0; j < n_; ++j) hold_target_[j] = config_.joints[j].home_rad;
       last_mode_ = modes_.mode();
     }
+  }
+  if (mode == safety::Mode::Init && !stopping_ && modes_.mode() == safety::Mode::Init &&
+      ++homing_cycles_ * config_.period_s > config_.homing_timeout_s) {
+    safety::Event e;
+    e.code = safety::FaultCode::HomingTimeout;
+    e.limit = config_.homed_tolerance_rad;
+    for (std::size_t j = 0; j < n_; ++j) {
+      const double off = std::abs(q_[j] - config_.joints[j].home_rad);
+      if (off > e.measured) {
+        e.measured = off;
+        e.joint = static_cast<int32_t>(j);
+      }
+    }
+    fault_rt(e);
   }
 }
 

@@ -35,6 +35,7 @@ const char* to_string(FaultCode code) {
     case FaultCode::MocapStale: return "mocap_stale";
     case FaultCode::MessageRejected: return "message_rejected";
     case FaultCode::EncoderSpike: return "encoder_spike";
+    case FaultCode::HomingTimeout: return "homing_timeout";
   }
   return "unknown";
 }

@@ -19,10 +19,10 @@ TEST_F(SafetyEventValidation, AcceptsAWellFormedEvent) {
 }
 
 TEST_F(SafetyEventValidation, EveryCodeHasAName) {
-  for (int16_t code = 1; code <= 17; ++code)
+  for (int16_t code = 1; code <= 18; ++code)
     EXPECT_STRNE(safety_code_name(code), "unknown") << code;
   EXPECT_STREQ(safety_code_name(0), "unknown");
-  EXPECT_STREQ(safety_code_name(18), "unknown");
+  EXPECT_STREQ(safety_code_name(19), "unknown");
 }
 
 TEST_F(SafetyEventValidation, RejectsUnknownCodesAndReactions) {

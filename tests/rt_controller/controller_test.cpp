@@ -140,6 +140,37 @@ TEST(ControllerStartup, FaultsNamingAMotorThatNeverAnswers) {
   EXPECT_GT(rig.run_until([&] { return rig.mode() == Mode::Idle; }, 30.0), 0.0);
 }
 
+// Fault: something holds a joint away from home during INIT's move home (an external torque
+// well above what the joint's PD applies near home). Expected: INIT does not wait forever: FAULT
+// homing_timeout naming that joint (measured: its distance from home) once homing_timeout_s
+// (2 s here) of homing with the motors enabled have passed, a hold; once freed, reset_fault
+// goes to IDLE.
+TEST(ControllerStartup, HomingBlockedByAJointHeldAwayFaultsNamingIt) {
+  LoopbackRig rig;
+  rig.config.homing_timeout_s = 2.0;
+  rig.controller = std::make_unique<Controller>(rig.config, *rig.joint_bus, rig.gravity, rig.channels);
+  constexpr std::size_t kJoint = 8;
+  rig.q[kJoint] = rig.home()[kJoint] - 0.3;
+  rig.external_Nm.assign(rig.n, 0.0);
+  // Pushes the joint away from home harder than the PD pulls it back within 0.1 rad of it.
+  rig.external_Nm[kJoint] = -0.1 * rig.description.joints[kJoint].gains.kp_Nm_per_rad;
+  const double t = rig.run_until([&] { return rig.mode() != Mode::Init; }, 5.0);
+  ASSERT_GT(t, 0.0) << "INIT waited forever";
+  ASSERT_EQ(rig.mode(), Mode::Fault);
+  EXPECT_GT(t, 2.0);
+  EXPECT_LT(t, 2.5);
+  const auto events = rig.events();
+  const auto e = std::find_if(events.begin(), events.end(),
+                              [](const auto& x) { return x.code == FaultCode::HomingTimeout; });
+  ASSERT_NE(e, events.end());
+  EXPECT_EQ(e->joint, static_cast<int>(kJoint));
+  EXPECT_GT(e->measured, rig.config.homed_tolerance_rad);
+  rig.external_Nm[kJoint] = 0.0;
+  rig.run_for(0.5);
+  rig.command(Verb::ResetFault, 0);
+  EXPECT_GT(rig.run_until([&] { return rig.mode() == Mode::Idle; }, 1.0), 0.0);
+}
+
 // The rig's motors re-made (a power cycle of every drive), joint `hot` with an over-temperature
 // limit below ambient: its ENABLE fails (FAULT_PERSISTS) and its replies carry the fault.
 void remake_firmware(LoopbackRig& rig, int hot) {

@@ -89,6 +89,9 @@ struct ControllerConfig {
   // After ENABLE: longest wait for every joint's acknowledgement and a clean reply after it,
   // then FAULT (motor_fault with the reply's bits, or reply_timeout when nothing came).
   int startup_enable_timeout_cycles = 1000;
+  // INIT's move home (after start-up) must arrive within this, else FAULT homing_timeout naming
+  // the joint farthest from home (contact, or a joint held by something, blocks it).
+  double homing_timeout_s = 30.0;
   // RECOVERING (docs/safety.md "Workspace recovery"): reset_fault of a workspace-only FAULT is
   // accepted when every joint is this slow; the move home runs at this fraction of each joint's
   // velocity, acceleration and jerk limits and must end (setpoint home, EE inside the box grown
@@ -250,6 +253,7 @@ class Controller {
   double ee_m_[3] = {0, 0, 0};  // measured EE (world), valid when ee_valid_
   bool ee_valid_ = false;
   int64_t recovery_cycles_ = 0;  // cycles of RECOVERING with the motors enabled
+  int64_t homing_cycles_ = 0;    // cycles of INIT's move home with the motors enabled
   bool has_arm_joints_ = false;  // RECOVERING homes the arm; without one, every joint
   bool stopping_ = false;        // begin_stop_rt() was called
   bool stop_braking_ = false;    // ... and hold_target_ is its stopping point

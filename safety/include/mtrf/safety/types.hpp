@@ -38,8 +38,9 @@ enum class FaultCode : int16_t {
   MocapStale = 15,        // object pose older than the mocap timeout
   MessageRejected = 16,   // an inbound message failed validation
   EncoderSpike = 17,      // implausible jump of a measured position in one cycle
+  HomingTimeout = 18,     // INIT's move home did not arrive in time (a joint blocked)
 };
-inline constexpr int kFaultCodeCount = 18;  // codes 0..17; bit k of fault_bits is code k
+inline constexpr int kFaultCodeCount = 19;  // codes 0..18; bit k of fault_bits is code k
 
 enum class Reaction : int8_t { None = 0, Clamp = 1, Hold = 2, SafeIdle = 3, Fault = 4 };
 
