@@ -217,10 +217,7 @@ const observation_t& RobotEnv::next_observation() {
       current_.action_seq_applied != answer_seq_)
     ++link_.actions_not_applied;
   last_step_ = current_.step;
-  if (current_.mode == controller_status_t::MODE_FAULT) {
-    throw RobotError(RobotError::Kind::Fault,
-                     "controller faulted (" + fault_text(current_.fault_bits) + ")");
-  }
+  if (current_.mode == controller_status_t::MODE_FAULT) throw_faulted(current_.fault_bits);
   // An operator's HOLD is theirs to release: wait, stepping nothing, for the session to go on
   // (their resume) or end (SAFE_IDLE, after which start_session waits for the release).
   if (current_.mode == controller_status_t::MODE_HOLD && current_.held_by_command != 0) {
@@ -239,10 +236,7 @@ const observation_t& RobotEnv::next_observation() {
       spin_until([&] { return ours() || ended(); }, "observation while held by an operator");
       if (!ours()) {
         operator_hold_announced_ = false;
-        if (status_->mode == controller_status_t::MODE_FAULT) {
-          throw RobotError(RobotError::Kind::Fault,
-                           "controller faulted (" + fault_text(status_->fault_bits) + ")");
-        }
+        if (status_->mode == controller_status_t::MODE_FAULT) throw_faulted(status_->fault_bits);
         throw RobotError(RobotError::Kind::SessionEnded,
                          std::string("session ended while held by an operator (") +
                              mode_name(status_->mode) + ")");
@@ -251,10 +245,7 @@ const observation_t& RobotEnv::next_observation() {
       last_step_ = current_.step;
     }
     operator_hold_announced_ = false;
-    if (current_.mode == controller_status_t::MODE_FAULT) {
-      throw RobotError(RobotError::Kind::Fault,
-                       "controller faulted (" + fault_text(current_.fault_bits) + ")");
-    }
+    if (current_.mode == controller_status_t::MODE_FAULT) throw_faulted(current_.fault_bits);
   }
   if (current_.mode == controller_status_t::MODE_HOLD) {  // we were late: the same session goes on
     command(command_t::VERB_RESUME);
@@ -263,6 +254,10 @@ const observation_t& RobotEnv::next_observation() {
   if (current_.mode == controller_status_t::MODE_SAFE_IDLE)
     throw RobotError(RobotError::Kind::SessionEnded, "session ended (SAFE_IDLE)");
   return current_;
+}
+
+void RobotEnv::throw_faulted(int64_t fault_bits) const {
+  throw RobotError(RobotError::Kind::Fault, "controller faulted (" + fault_text(fault_bits) + ")");
 }
 
 void RobotEnv::throw_if_stop_requested() const {

@@ -140,6 +140,7 @@ class RobotEnv {
   void publish(std::string_view name, const Msg& m);
   template <class Pred>
   void spin_until(Pred pred, const char* waiting_for);
+  [[noreturn]] void throw_faulted(int64_t fault_bits) const;
   void throw_if_stop_requested() const;
   void announce_operator_hold();
   void wait_while_held_by_operator();
