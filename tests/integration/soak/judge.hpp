@@ -2,8 +2,8 @@
 // Judging a soak run (scripts/soak) from what the controller and the simulator published, as
 // recorded in the run's LCM log: for every injected fault, the reaction the controller showed
 // against the documented one and its deadline, and the recovery (reset_fault -> IDLE, a new
-// session RUNNING); FAULTs nobody injected (this VM's scheduling stalls); safety-limit
-// violations in the measured joint states. Pure functions over time series, so every rule is
+// session RUNNING); FAULTs nobody injected (this VM's scheduling stalls), each of which must
+// recover in time too; safety-limit violations in the measured joint states. Pure functions over time series, so every rule is
 // unit-tested on hand-made series (judge_test.cpp); log_reader.hpp fills the series.
 
 #include <cstdint>
