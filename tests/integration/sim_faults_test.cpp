@@ -119,12 +119,24 @@ class SimFaults : public ::testing::Test {
   std::unique_ptr<testing::Process> sim, ctrl;
 };
 
+// A driver fault is a person's (docs/safety.md "What a person must do"): CTRL_STATUS attention
+// names the joint and what to do, and so does the SAFETY_EVENT that raised it.
 TEST_F(SimFaults, MotorDriverFaultFaultsWithinTwoStatusPeriodsAndResets) {
   const int64_t cycles = cycles_to_fault(S::FAULT_MOTOR_FAULT, "mf_j2", 0, 0);
   ASSERT_GE(cycles, 0) << ctrl->log();
   EXPECT_LE(cycles, 30);
   EXPECT_TRUE(fault_bit(safety_event_t::CODE_MOTOR_FAULT));
+  host->spin_until([&] { return !host->status->attention.empty(); }, 1s);
+  EXPECT_EQ(host->status->attention,
+            "motor_fault on joint 'mf_j2': check the motor's driver, encoder and supply");
+  EXPECT_NE(std::find_if(host->events.begin(), host->events.end(),
+                         [](const std::string& e) {
+                           return e.find("motor_fault on joint 'mf_j2': a person must check") !=
+                                  std::string::npos;
+                         }),
+            host->events.end());
   recover(S::FAULT_MOTOR_FAULT, "mf_j2");
+  EXPECT_EQ(host->status->attention, "") << "nothing for a person once reset";
 }
 
 TEST_F(SimFaults, BusOffFaultsOnMissingRepliesAndRecoversWhenTheBusReturns) {
