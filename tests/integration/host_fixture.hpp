@@ -26,15 +26,11 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
 
-// A motor reply's torque is rounded to the wire's resolution (kRepTauBits over the joint's
-// scale class, hw/protocol.hpp): a torque clamped at its limit reads up to half a step above it
-// (the pincer's 1 N·m as 1.00049), plus 1 nN·m for the arithmetic.
+// A motor reply's torque is rounded to the wire's resolution (hw/protocol.hpp): a torque clamped
+// at its limit reads up to half a step above it, plus 1 nN·m for the arithmetic.
 inline double reply_torque_rounding_Nm(const robot::Limits& l) {
   namespace p = hw::protocol;
-  const double top = static_cast<double>((1 << (p::kRepTauBits - 1)) - 1);
-  const double max_Nm =
-      p::wire_scale(p::scale_class_for(l.torque_Nm, l.velocity_rad_s)).torque_max_Nm;
-  return 0.5 * max_Nm / top + 1e-9;
+  return p::reply_torque_half_step_Nm(p::scale_class_for(l.torque_Nm, l.velocity_rad_s)) + 1e-9;
 }
 
 class Host {

@@ -4,7 +4,7 @@
 
 add_library(mtrf_soak STATIC fault_plan.cpp judge.cpp log_reader.cpp sim_time.cpp)
 target_include_directories(mtrf_soak PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mtrf_soak PUBLIC mtrf::lcmtypes mtrf::robot_description mtrf::safety yaml-cpp
+target_link_libraries(mtrf_soak PUBLIC mtrf::lcmtypes mtrf::robot_description mtrf::safety mtrf::hw yaml-cpp
                                 PRIVATE mtrf::options)
 
 add_executable(soak_tool soak_tool.cpp)

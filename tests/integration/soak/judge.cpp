@@ -8,6 +8,7 @@
 
 #include <mtrf/controller_status_t.hpp>
 
+#include "mtrf/hw/protocol.hpp"
 #include "mtrf/safety/types.hpp"
 
 namespace mtrf::soak {
@@ -94,7 +95,11 @@ void check_limits(const joint_state_t& s, const robot::Description& robot,
       out.push_back({s.utime, static_cast<int>(j), "position", q,
                      q < l.position_min_rad ? l.position_min_rad : l.position_max_rad});
     }
-    if (!(std::abs(tau) <= l.torque_Nm))
+    // A torque clamped at its limit reads up to half the reply's wire step above it.
+    namespace p = hw::protocol;
+    const double rounding_Nm =
+        p::reply_torque_half_step_Nm(p::scale_class_for(l.torque_Nm, l.velocity_rad_s)) + 1e-9;
+    if (!(std::abs(tau) <= l.torque_Nm + rounding_Nm))
       out.push_back({s.utime, static_cast<int>(j), "torque", tau, l.torque_Nm});
   }
 }

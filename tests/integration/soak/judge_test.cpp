@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <mtrf/controller_status_t.hpp>
 
+#include "mtrf/hw/protocol.hpp"
 #include "mtrf/robot_description/loader.hpp"
 
 namespace mtrf::soak {
@@ -222,6 +223,19 @@ TEST_F(Judge, LimitExcessesAreViolationsExceptTheSpikedReading) {
   std::vector<LimitExcess> nan;
   check_limits(s, d, nan);
   EXPECT_EQ(nan.size(), 1U) << "a NaN position is outside every range";
+  // A torque clamped at the shoulder's 6 N·m reads up to half a reply step above it: not an
+  // excess; a full step above is.
+  namespace p = hw::protocol;
+  const double half_step =
+      p::reply_torque_half_step_Nm(p::scale_class_for(6.0, d.joints[0].limits.velocity_rad_s));
+  s.q = {0.0, 1.0, -0.5, 0.4};
+  s.tau = {-(6.0 + half_step), 0.0, 0.0, 0.0};
+  std::vector<LimitExcess> rounded;
+  check_limits(s, d, rounded);
+  EXPECT_TRUE(rounded.empty()) << "the reading of a clamped torque";
+  s.tau[0] = 6.0 + 2 * half_step;
+  check_limits(s, d, rounded);
+  EXPECT_EQ(rounded.size(), 1U);
 }
 
 TEST_F(Judge, CyclesAndOverrunsAddUpOverControllerRestarts) {

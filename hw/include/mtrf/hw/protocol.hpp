@@ -121,6 +121,12 @@ constexpr ScaleClass scale_class_for(double max_effort_Nm, double max_velocity_r
   return ScaleClass::kArm80Nm;
 }
 
+// Half a step of a reply's torque field in class `c`: a torque clamped at its limit reads up to
+// this much above it (the pincer's 1 N·m as 1.00049).
+constexpr double reply_torque_half_step_Nm(ScaleClass c) noexcept {
+  return 0.5 * wire_scale(c).torque_max_Nm / static_cast<double>((1 << (kRepTauBits - 1)) - 1);
+}
+
 const char* to_string(ScaleClass c) noexcept;
 
 }  // namespace mtrf::hw::protocol
