@@ -85,6 +85,12 @@ int main(int argc, char** argv) {
   const auto n = static_cast<std::size_t>(n_actions);
 
   rt::testing::LoopbackRig rig;
+  // The bench measures latency, not this VM's stalls: a plant thread descheduled for 5 ms would
+  // fault the controller on missing replies (reply_timeout) and end the bench; the realtime
+  // process tests widen the same watchdog (tests/integration/robot_file.hpp).
+  rig.config.reply_missing_cycles = 100;
+  rig.controller =
+      std::make_unique<rt::Controller>(rig.config, *rig.joint_bus, rig.gravity, rig.channels);
   rig.q = rig.home();
   if (!rig.bring_up()) {
     std::fprintf(stderr, "controller did not home\n");
