@@ -82,6 +82,7 @@ joints:
     bus: arm
     node_id: 1
     home_rad: 0.0
+    holding_brake_Nm: 80.0
     limits:
       position_min_rad: -3.05
       position_max_rad: 3.05
@@ -102,6 +103,7 @@ joints:
     bus: arm
     node_id: 2
     home_rad: -1.18
+    holding_brake_Nm: 80.0
     limits:
       position_min_rad: -3.81
       position_max_rad: 2.27
@@ -122,6 +124,7 @@ joints:
     bus: arm
     node_id: 3
     home_rad: 0.0
+    holding_brake_Nm: 40.0
     limits:
       position_min_rad: -3.04
       position_max_rad: 3.04
@@ -142,6 +145,7 @@ joints:
     bus: arm
     node_id: 4
     home_rad: 2.18
+    holding_brake_Nm: 40.0
     limits:
       position_min_rad: -3.04
       position_max_rad: 3.04
@@ -162,6 +166,7 @@ joints:
     bus: arm
     node_id: 5
     home_rad: 0.0
+    holding_brake_Nm: 9.0
     limits:
       position_min_rad: -2.98
       position_max_rad: 2.98
@@ -182,6 +187,7 @@ joints:
     bus: arm
     node_id: 6
     home_rad: 0.57
+    holding_brake_Nm: 9.0
     limits:
       position_min_rad: -2.98
       position_max_rad: 2.98
@@ -202,6 +208,7 @@ joints:
     bus: arm
     node_id: 7
     home_rad: 3.3161
+    holding_brake_Nm: 9.0
     limits:
       position_min_rad: -4.71
       position_max_rad: 4.71

@@ -130,7 +130,7 @@ const char* to_string(DecodeStatus s) noexcept {
     case DecodeStatus::kOk: return "ok";
     case DecodeStatus::kUnknownId: return "unknown id for this bus";
     case DecodeStatus::kWrongLength: return "payload length differs from the layout";
-    case DecodeStatus::kCounterJump: return "rolling counter jumped (lost or repeated reply)";
+    case DecodeStatus::kCounterJump: return "rolling counter repeated, went back or jumped too far";
     case DecodeStatus::kWrongFormat: return "wrong frame format (FD/classic, RTR, error, 29-bit)";
     case DecodeStatus::kOutOfRange: return "reserved out-of-range code (saturated)";
     case DecodeStatus::kMalformed: return "malformed management frame";
@@ -238,7 +238,8 @@ DecodeResult ReplyDecoder::decode_rt(const Frame& f, std::span<JointReply> repli
     const std::uint64_t bits = load_le64(f.can.data + slot * protocol::kSlotBytes);
     const auto counter = static_cast<std::uint8_t>(bits >> protocol::kRepCountShift);
     const std::int16_t last = last_counter_[j];
-    if (last >= 0 && counter != static_cast<std::uint8_t>(last + 1) && !jumped) {
+    const auto step = static_cast<std::uint8_t>(counter - last);  // mod 256
+    if (last >= 0 && (step == 0 || step > protocol::kMaxCounterStep) && !jumped) {
       jumped = true;
       r.expected = static_cast<std::uint8_t>(last + 1);
       r.actual = counter;

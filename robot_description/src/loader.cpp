@@ -391,7 +391,8 @@ void read_joint(Reader& r, const YAML::Node& node, const std::string& path, std:
     return;
   }
   r.check_keys(node, path,
-               {"name", "kind", "action_group", "bus", "node_id", "home_rad", "limits", "gains"});
+               {"name", "kind", "action_group", "bus", "node_id", "home_rad", "holding_brake_Nm", "limits",
+                "gains"});
   if (auto name = identifier_at(r, node, path, "name")) {
     for (std::size_t j = 0; j < index; ++j) {
       if (d.joints[j].name == *name) {
@@ -462,6 +463,10 @@ void read_joint(Reader& r, const YAML::Node& node, const std::string& path, std:
   }
   if (auto gains = r.child(node, path, "gains")) {
     read_gains(r, *gains, join(path, "gains"), joint.gains);
+  }
+  if (node["holding_brake_Nm"]) {
+    if (auto brake = positive_at(r, node, path, "holding_brake_Nm", /*allow_zero=*/true))
+      joint.holding_brake_Nm = *brake;
   }
   d.joints.push_back(std::move(joint));
 }

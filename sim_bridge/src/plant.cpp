@@ -16,7 +16,8 @@ FirmwareConfig firmware_config(const robot::Description& d) {
   FirmwareConfig c;
   c.command_timeout_s = d.watchdogs.motor_timeout_ms / 1000.0;
   for (const auto& j : d.joints)
-    c.motors.push_back(MotorModel::for_joint(j.limits.torque_Nm, j.limits.temperature_max_C));
+    c.motors.push_back(
+        MotorModel::for_joint(j.limits.torque_Nm, j.limits.temperature_max_C, j.holding_brake_Nm));
   return c;
 }
 

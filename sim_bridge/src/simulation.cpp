@@ -1,5 +1,6 @@
 #include "mtrf/sim_bridge/simulation.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -45,6 +46,7 @@ Simulation::Simulation(const std::string& scene_path, const robot::Description& 
     }
     qpos_adr_.push_back(model_->jnt_qposadr[jid]);
     dof_adr_.push_back(model_->jnt_dofadr[jid]);
+    frictionloss_Nm_.push_back(model_->dof_frictionloss[model_->jnt_dofadr[jid]]);
     actuator_.push_back(aid);
     home_.push_back(j.home_rad);
   }
@@ -89,7 +91,21 @@ void Simulation::step(VirtualFirmware& firmware, double period_s) {
   for (int k = 0; k < substeps; ++k) {
     read_joints();
     firmware.torques_rt(q_.data(), qd_.data(), data_->time, tau_.data());
-    for (std::size_t j = 0; j < tau_.size(); ++j) data_->ctrl[actuator_[j]] = tau_[j];
+    for (std::size_t j = 0; j < tau_.size(); ++j) {
+      data_->ctrl[actuator_[j]] = tau_[j];
+      // A holding brake is dry friction up to its rating: MuJoCo's frictionloss constraint holds
+      // the joint against any load below it, and brakes a moving joint at that torque. Its
+      // default softness lets a loaded joint creep (centiradians per second); a stiff reference
+      // (2 physics steps) and impedance near 1 make the creep negligible.
+      const double brake_Nm = firmware.brake_Nm(static_cast<int>(j));
+      const int dof = dof_adr_[j];
+      model_->dof_frictionloss[dof] = std::max(frictionloss_Nm_[j], brake_Nm);
+      if (brake_Nm > 0) {
+        model_->dof_solref[2 * dof] = 0.002;
+        model_->dof_solimp[5 * dof] = 0.9999;
+        model_->dof_solimp[5 * dof + 1] = 0.9999;
+      }
+    }
     mj_step(model_, data_);
   }
   read_joints();

@@ -190,19 +190,35 @@ TEST_F(Fixture, ReplyDecodesWhenCounterAdvancesByOneIncludingWrap) {
   }
 }
 
-TEST_F(Fixture, ReplyWithJumpingCounterIsRejectedWithReasonAndResynced) {
+TEST_F(Fixture, ReplyAfterLostRepliesIsAcceptedAndAStaleOneRejectedAndResynced) {
   ReplyDecoder dec(layout, 0);
   std::vector<JointReply> out(layout.joint_count());
   ASSERT_TRUE(dec.decode_rt(reply_frame(layout, 0, rep, 10), out).ok());
+  rep[0].position_rad = 0.5;
+  // 11 was lost on the wire: 12 is still this cycle's fresh reply.
+  ASSERT_TRUE(dec.decode_rt(reply_frame(layout, 0, rep, 12), out).ok());
+  EXPECT_NEAR(out[0].position_rad, 0.5, 1e-3);
+  EXPECT_EQ(dec.decode_rt(reply_frame(layout, 0, rep, 250), out).status,
+            DecodeStatus::kCounterJump)
+      << "a jump far past the window is refused";
+  ASSERT_TRUE(dec.decode_rt(reply_frame(layout, 0, rep, 251), out).ok()) << "resynced";
+  // kMaxCounterStep - 1 lost in a row, across the wrap: still accepted.
+  const auto far = static_cast<std::uint8_t>(251 + protocol::kMaxCounterStep);
+  ASSERT_TRUE(dec.decode_rt(reply_frame(layout, 0, rep, far), out).ok());
+  // A repeat (duplicated frame) and a step back (a stale frame) are refused, naming both counters,
+  // and write nothing.
   rep[0].position_rad = 1.0;
-  const DecodeResult r = dec.decode_rt(reply_frame(layout, 0, rep, 12), out);  // 11 was lost
-  EXPECT_EQ(r.status, DecodeStatus::kCounterJump);
-  EXPECT_EQ(r.expected, 11);
-  EXPECT_EQ(r.actual, 12);
-  EXPECT_EQ(out[0].position_rad, 0.0);  // nothing written on rejection
-  EXPECT_TRUE(dec.decode_rt(reply_frame(layout, 0, rep, 13), out).ok());  // resynced
-  // A repeated counter (duplicate frame) is a jump too.
-  EXPECT_EQ(dec.decode_rt(reply_frame(layout, 0, rep, 13), out).status, DecodeStatus::kCounterJump);
+  const DecodeResult repeat = dec.decode_rt(reply_frame(layout, 0, rep, far), out);
+  EXPECT_EQ(repeat.status, DecodeStatus::kCounterJump);
+  EXPECT_EQ(repeat.expected, static_cast<std::uint8_t>(far + 1));
+  EXPECT_EQ(repeat.actual, far);
+  EXPECT_NEAR(out[0].position_rad, 0.5, 1e-3) << "nothing written on rejection";
+  EXPECT_EQ(dec.decode_rt(reply_frame(layout, 0, rep, static_cast<std::uint8_t>(far - 1)), out).status,
+            DecodeStatus::kCounterJump);
+  EXPECT_EQ(dec.decode_rt(reply_frame(layout, 0, rep, static_cast<std::uint8_t>(far + 9)), out).status,
+            DecodeStatus::kCounterJump)
+      << "resynced to the step back: +10 is past the window";
+  EXPECT_TRUE(dec.decode_rt(reply_frame(layout, 0, rep, static_cast<std::uint8_t>(far + 10)), out).ok());
 }
 
 TEST_F(Fixture, ReplyWithWrongLengthIsRejectedWithBothLengths) {

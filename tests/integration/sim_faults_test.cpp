@@ -193,7 +193,7 @@ TEST_F(SimFaults, RareFrameLossIsRiddenThroughWithoutAFault) {
   host->sim(S::VERB_INJECT_FAULT, S::FAULT_FRAME_DROP, "", 0.02, 0);
   host->spin(30ms);
   const int64_t start = host->status->cycles;
-  ASSERT_TRUE(host->spin_until([&] { return host->status->cycles > start + 3000; }, 20s));
+  ASSERT_TRUE(host->spin_until([&] { return host->status->cycles > start + 20000; }, 60s));
   EXPECT_EQ(host->status->mode, C::MODE_IDLE) << "2 % loss never makes 5 consecutive misses here";
   host->sim(S::VERB_CLEAR_FAULT, S::FAULT_FRAME_DROP, "", 0, 0);
 }

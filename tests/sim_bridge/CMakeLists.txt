@@ -17,6 +17,12 @@ mtrf_add_gtest(sim_bridge_tests
   LIBS mtrf::sim_bridge mtrf::robot_bindings
   LABELS unit)
 
+# The arm's holding brakes on a power cut, in the hand-arm robot's MuJoCo scene.
+mtrf_add_gtest(sim_holding_brake_tests
+  SOURCES holding_brake_test.cpp
+  LIBS mtrf::sim_bridge mtrf::robot_bindings mtrf::robot_description
+  LABELS unit)
+
 add_executable(sim_render_tests sim_render_test.cpp)
 target_link_libraries(sim_render_tests PRIVATE mtrf::lcmtypes mtrf::robot_bindings GTest::gtest GTest::gtest_main mtrf::options)
 target_compile_definitions(sim_render_tests PRIVATE MTRF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

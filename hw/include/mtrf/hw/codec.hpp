@@ -43,7 +43,7 @@ enum class DecodeStatus : std::int8_t {
   kOk = 0,
   kUnknownId = -1,    // id is not a reply/command id of this bus's layout
   kWrongLength = -2,  // payload length differs from the group's layout
-  kCounterJump = -3,  // rolling counter is not previous + 1 (lost or repeated reply); resynced
+  kCounterJump = -3,  // counter not 1..kMaxCounterStep past the last (repeat, stale); resynced
   kWrongFormat = -4,  // FD frame where classic expected or vice versa, or an RTR/error frame
   kOutOfRange = -5,   // a reserved code (-2^(n-1)) was found; value saturated (sim side)
   kMalformed = -6,    // management frame with a bad check byte or verb

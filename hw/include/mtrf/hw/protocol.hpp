@@ -65,6 +65,10 @@ inline constexpr std::uint8_t kLatchedMask =
 inline constexpr std::uint32_t kMotorCommandTimeout_us = 25000;
 // A motor answers a command within this time (documented firmware requirement).
 inline constexpr std::uint32_t kReplyLatency_us = 200;
+// Rolling counter (docs/can_protocol.md §6.3): a reply whose counter is 1 to this many steps
+// past the previous one is fresh (the replies in between were lost on the wire) and accepted; a
+// repeat, a step back or a longer jump is a duplicated, stale or misrouted frame and refused.
+inline constexpr std::uint8_t kMaxCounterStep = 8;
 
 // ---- management ------------------------------------------------------------------------------
 enum class Verb : std::uint8_t {

@@ -80,6 +80,9 @@ struct Joint {
   int action_group_index = -1;
   int node_id = 0;
   double home_rad = 0.0;
+  // Spring-applied brake that holds the joint while its drive has no power (an e-stop): the
+  // static torque it holds [N·m]; 0 = no brake.
+  double holding_brake_Nm = 0.0;
   Limits limits;
   Gains gains;
 };

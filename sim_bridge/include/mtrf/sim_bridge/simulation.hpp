@@ -60,6 +60,7 @@ class Simulation {
   mjModel* model_ = nullptr;
   mjData* data_ = nullptr;
   std::vector<int> qpos_adr_, dof_adr_, actuator_;
+  std::vector<double> frictionloss_Nm_;  // each joint's own, from the scene
   std::vector<double> home_;
   std::vector<double> q_, qd_, tau_;
 };

@@ -26,12 +26,17 @@ struct MotorModel {
   // time_constant.
   double heating_C_per_Nm2 = 2.0;  // steady-state rise per N·m² of held torque
   double thermal_time_constant_s = 60.0;
+  // Spring-applied holding brake (robot description holding_brake_Nm; 0 = none): engaged while
+  // the drive has lost power (UNDER_VOLTAGE latched), released once the drive is cleared.
+  double holding_brake_Nm = 0.0;
 
   // A motor sized for its joint: holding the full torque settles 40 °C above ambient, so a joint
   // that holds its limit for minutes reaches the limit, and normal loads stay well below it.
-  static MotorModel for_joint(double torque_limit_Nm, double temperature_limit_C) {
+  static MotorModel for_joint(double torque_limit_Nm, double temperature_limit_C,
+                              double holding_brake_Nm = 0.0) {
     MotorModel m;
     m.torque_limit_Nm = torque_limit_Nm;
+    m.holding_brake_Nm = holding_brake_Nm;
     m.temperature_limit_C = temperature_limit_C;
     m.heating_C_per_Nm2 = 40.0 / (torque_limit_Nm * torque_limit_Nm);
     return m;
@@ -73,6 +78,14 @@ class VirtualFirmware {
   bool enabled(int joint) const { return enabled_[static_cast<std::size_t>(joint)] != 0; }
   uint8_t fault_bits(int joint) const { return faults_[static_cast<std::size_t>(joint)]; }
   double temperature_C(int joint) const { return temperature_[static_cast<std::size_t>(joint)]; }
+  // The static torque the joint's holding brake applies now [N·m]: its rating while the drive has
+  // no power, else 0 (the brake is released).
+  double brake_Nm(int joint) const {
+    const auto j = static_cast<std::size_t>(joint);
+    return (faults_[j] & hw::protocol::fault::kUnderVoltage) != 0
+               ? config_.motors[j].holding_brake_Nm
+               : 0.0;
+  }
   // The motor watchdog's time stamps (sim time, s), for sim_bridge's log: when the joint's last
   // valid command arrived (receive_rt's now_s), and when it latched COMMAND_TIMEOUT (torques_rt's
   // now_s, so resolution one physics step; NaN while not latched: cleared by ENABLE/CLEAR_FAULTS).
