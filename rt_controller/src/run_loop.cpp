@@ -184,6 +184,11 @@ LoopResult run_lockstep(const robot::Description& d, Controller& controller, Com
         comms.exchange_observation(now, mode == safety::Mode::Running
                                             ? options.action_timeout_ms
                                             : 1000 / d.rates.policy_hz);
+      } else if (mode == safety::Mode::Fault) {
+        // FAULT waits like HOLD: the host's fault policy paces its resets on the wall clock, so
+        // virtual time running free would stretch every reset (and a soak's recovery deadline)
+        // by the machine's speed-up. A command ends the wait at once.
+        comms.wait_for_command(now, 1000 / d.rates.policy_hz);
       } else if (mode == safety::Mode::Idle && !idle_waited) {
         // The first policy step of IDLE (after homing or a reset) waits the same for a command:
         // a host that waits for IDLE to start its session then always starts it on that step,
