@@ -8,6 +8,20 @@ namespace mtrf::msg {
 using wire::Field;
 using wire::Kind;
 
+const char* mode_name(int8_t mode) {
+  using S = controller_status_t;
+  switch (mode) {
+    case S::MODE_INIT: return "INIT";
+    case S::MODE_IDLE: return "IDLE";
+    case S::MODE_RUNNING: return "RUNNING";
+    case S::MODE_HOLD: return "HOLD";
+    case S::MODE_SAFE_IDLE: return "SAFE_IDLE";
+    case S::MODE_FAULT: return "FAULT";
+    case S::MODE_RECOVERING: return "RECOVERING";
+    default: return "UNKNOWN";
+  }
+}
+
 controller_status_t make_controller_status(const Layout& layout) {
   controller_status_t m{};
   m.mode = controller_status_t::MODE_INIT;

@@ -391,8 +391,8 @@ void read_joint(Reader& r, const YAML::Node& node, const std::string& path, std:
     return;
   }
   r.check_keys(node, path,
-               {"name", "kind", "action_group", "bus", "node_id", "home_rad", "holding_brake_Nm", "limits",
-                "gains"});
+               {"name", "kind", "action_group", "bus", "node_id", "home_rad", "holding_brake_Nm",
+                "limits", "gains"});
   if (auto name = identifier_at(r, node, path, "name")) {
     for (std::size_t j = 0; j < index; ++j) {
       if (d.joints[j].name == *name) {

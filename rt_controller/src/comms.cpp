@@ -181,9 +181,8 @@ void Comms::publish_event(const safety::Event& e, int64_t utime) {
   // A cause the controller cannot leave by itself says what a person must do. A motor_fault
   // event carries the reply's fault bits in `measured`.
   const char* action = msg::persons_action(static_cast<int16_t>(e.code));
-  const bool motors_recover =
-      e.code == safety::FaultCode::MotorFault &&
-      (static_cast<uint8_t>(e.measured) & kBadMotorBits & ~kRecoverableMotorBits) == 0;
+  const bool motors_recover = e.code == safety::FaultCode::MotorFault &&
+                              !motor_needs_person(static_cast<uint8_t>(e.measured));
   if (e.active && e.reaction == safety::Reaction::Fault && action != nullptr && !motors_recover)
     event_.detail += ": a person must " + std::string(action);
   publish(std::string(msg::kChannelSafetyEvent), event_);
@@ -210,9 +209,7 @@ std::string Comms::attention() const {
     if (action == nullptr) continue;
     std::string where;
     if (code == safety_event_t::CODE_MOTOR_FAULT) {
-      where = joints([&](std::size_t j) {
-        return (state_.motor_faults[j] & kBadMotorBits & ~kRecoverableMotorBits) != 0;
-      });
+      where = joints([&](std::size_t j) { return motor_needs_person(state_.motor_faults[j]); });
       if (where.empty()) continue;  // only latches the controller clears itself
     } else if (code == safety_event_t::CODE_POSITION_HARD_LIMIT) {
       where = joints([&](std::size_t j) {

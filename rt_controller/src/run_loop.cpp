@@ -30,8 +30,8 @@ class ControlledStop {
       return false;  // at least one cycle of braking
     }
     if (!stopping_) return false;
-    const bool late = std::chrono::steady_clock::now() - started_ >
-                      std::chrono::duration<double>(kMaxStop_s);
+    const bool late =
+        std::chrono::steady_clock::now() - started_ > std::chrono::duration<double>(kMaxStop_s);
     return controller.stopped_rt() || ++cycles_ > max_cycles_ || late;
   }
 
@@ -68,8 +68,7 @@ LoopResult run_realtime(const robot::Description& d, Controller& controller, Com
     int64_t previous_wake = clock.next_deadline_ns() - period_ns;
     int64_t lateness = 0;
     ControlledStop ending(d.rates.control_hz);
-    while (options.max_cycles < 0 ||
-           cycles.load(std::memory_order_relaxed) < options.max_cycles) {
+    while (options.max_cycles < 0 || cycles.load(std::memory_order_relaxed) < options.max_cycles) {
       if (ending.done_rt(controller, stop.load(std::memory_order_relaxed))) break;
       const DeadlineClock::Tick tick = clock.wait_rt();
       controller.step_rt(tick.wake_ns, lateness);
@@ -181,9 +180,8 @@ LoopResult run_lockstep(const robot::Description& d, Controller& controller, Com
       // next session (a restarted host).
       const safety::Mode mode = controller.mode();
       if (mode == safety::Mode::Running || mode == safety::Mode::Hold) {
-        comms.exchange_observation(now, mode == safety::Mode::Running
-                                            ? options.action_timeout_ms
-                                            : 1000 / d.rates.policy_hz);
+        comms.exchange_observation(now, mode == safety::Mode::Running ? options.action_timeout_ms
+                                                                      : 1000 / d.rates.policy_hz);
       } else if (mode == safety::Mode::Fault) {
         // FAULT waits like HOLD: the host's fault policy paces its resets on the wall clock, so
         // virtual time running free would stretch every reset (and a soak's recovery deadline)

@@ -198,8 +198,7 @@ TEST_F(Fixture, ReplyAfterLostRepliesIsAcceptedAndAStaleOneRejectedAndResynced) 
   // 11 was lost on the wire: 12 is still this cycle's fresh reply.
   ASSERT_TRUE(dec.decode_rt(reply_frame(layout, 0, rep, 12), out).ok());
   EXPECT_NEAR(out[0].position_rad, 0.5, 1e-3);
-  EXPECT_EQ(dec.decode_rt(reply_frame(layout, 0, rep, 250), out).status,
-            DecodeStatus::kCounterJump)
+  EXPECT_EQ(dec.decode_rt(reply_frame(layout, 0, rep, 250), out).status, DecodeStatus::kCounterJump)
       << "a jump far past the window is refused";
   ASSERT_TRUE(dec.decode_rt(reply_frame(layout, 0, rep, 251), out).ok()) << "resynced";
   // kMaxCounterStep - 1 lost in a row, across the wrap: still accepted.
@@ -213,12 +212,15 @@ TEST_F(Fixture, ReplyAfterLostRepliesIsAcceptedAndAStaleOneRejectedAndResynced) 
   EXPECT_EQ(repeat.expected, static_cast<std::uint8_t>(far + 1));
   EXPECT_EQ(repeat.actual, far);
   EXPECT_NEAR(out[0].position_rad, 0.5, 1e-3) << "nothing written on rejection";
-  EXPECT_EQ(dec.decode_rt(reply_frame(layout, 0, rep, static_cast<std::uint8_t>(far - 1)), out).status,
-            DecodeStatus::kCounterJump);
-  EXPECT_EQ(dec.decode_rt(reply_frame(layout, 0, rep, static_cast<std::uint8_t>(far + 9)), out).status,
-            DecodeStatus::kCounterJump)
+  EXPECT_EQ(
+      dec.decode_rt(reply_frame(layout, 0, rep, static_cast<std::uint8_t>(far - 1)), out).status,
+      DecodeStatus::kCounterJump);
+  EXPECT_EQ(
+      dec.decode_rt(reply_frame(layout, 0, rep, static_cast<std::uint8_t>(far + 9)), out).status,
+      DecodeStatus::kCounterJump)
       << "resynced to the step back: +10 is past the window";
-  EXPECT_TRUE(dec.decode_rt(reply_frame(layout, 0, rep, static_cast<std::uint8_t>(far + 10)), out).ok());
+  EXPECT_TRUE(
+      dec.decode_rt(reply_frame(layout, 0, rep, static_cast<std::uint8_t>(far + 10)), out).ok());
 }
 
 TEST_F(Fixture, ReplyWithWrongLengthIsRejectedWithBothLengths) {

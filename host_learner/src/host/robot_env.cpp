@@ -5,20 +5,12 @@
 #include <cstdio>
 
 #include "mtrf/msg/channels.hpp"
+#include "mtrf/msg/controller_status.hpp"
 #include "mtrf/msg/receive.hpp"
 #include "mtrf/msg/utime.hpp"
 #include "mtrf/robot_description/description.hpp"
 
 namespace mtrf::host {
-namespace {
-
-const char* mode_name(int8_t mode) {
-  static const char* kNames[] = {"INIT",      "IDLE",  "RUNNING",   "HOLD",
-                                 "SAFE_IDLE", "FAULT", "RECOVERING"};
-  return mode >= 0 && mode <= 6 ? kNames[mode] : "UNKNOWN";
-}
-
-}  // namespace
 
 RobotEnv::RobotEnv(msg::Layout layout, RobotEnvConfig config)
     : layout_(std::move(layout)),
@@ -57,8 +49,7 @@ void RobotEnv::on_safety_event(const lcm::ReceiveBuffer* rbuf, const std::string
   safety_event_t e;
   if (!msg::decode_and_validate(rbuf->data, static_cast<std::size_t>(rbuf->data_size), layout_, e))
     return;
-  if (e.active && e.code == safety_event_t::CODE_MOTOR_FAULT && e.measured >= 0 &&
-      e.measured < 256)
+  if (e.active && e.code == safety_event_t::CODE_MOTOR_FAULT && e.measured >= 0 && e.measured < 256)
     motor_fault_bits_ |= static_cast<uint8_t>(e.measured);
   if (e.active && e.reaction == safety_event_t::REACTION_FAULT) {
     char numbers[96];
@@ -133,7 +124,7 @@ void RobotEnv::spin_until(Pred pred, const char* waiting_for) {
           RobotError::Kind::Silent,
           std::string("no ") + waiting_for + " from robot '" + config_.robot_id + "' within " +
               std::to_string(config_.timeout.count()) + " ms" +
-              (status_ ? std::string(" (controller mode ") + mode_name(status_->mode) + ")"
+              (status_ ? std::string(" (controller mode ") + msg::mode_name(status_->mode) + ")"
                        : " (no CTRL_STATUS at all)"));
     }
     lcm_.handleTimeout(20);
@@ -239,7 +230,7 @@ const observation_t& RobotEnv::next_observation() {
         if (status_->mode == controller_status_t::MODE_FAULT) throw_faulted(status_->fault_bits);
         throw RobotError(RobotError::Kind::SessionEnded,
                          std::string("session ended while held by an operator (") +
-                             mode_name(status_->mode) + ")");
+                             msg::mode_name(status_->mode) + ")");
       }
       current_ = *latest_;
       last_step_ = current_.step;

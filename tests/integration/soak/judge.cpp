@@ -9,6 +9,7 @@
 #include <mtrf/controller_status_t.hpp>
 
 #include "mtrf/hw/protocol.hpp"
+#include "mtrf/msg/controller_status.hpp"
 #include "mtrf/safety/types.hpp"
 
 namespace mtrf::soak {
@@ -54,12 +55,6 @@ std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
-}
-
-const char* mode_name(int8_t m) {
-  static const char* kNames[] = {"INIT",      "IDLE",  "RUNNING",   "HOLD",
-                                 "SAFE_IDLE", "FAULT", "RECOVERING"};
-  return m >= 0 && m <= 6 ? kNames[m] : "UNKNOWN";
 }
 
 // From status index `from` (in FAULT): reset accepted (IDLE) and then RUNNING in a session newer
@@ -275,7 +270,8 @@ Judgement judge(const std::vector<PlannedFault>& plan, const robot::Description&
           } else if (hit == s.size()) {
             const StatusSample& last = at < s.size() ? s[std::min(s.size() - 1, at + 200)] : before;
             v.observed = "no FAULT with " + code_names(codes) + " within 2 s (mode " +
-                         mode_name(last.mode) + ", faults " + code_names(last.fault_bits) + ")";
+                         msg::mode_name(last.mode) + ", faults " + code_names(last.fault_bits) +
+                         ")";
           } else {
             // The reaction happened after the last status without it and by this one: it is late
             // only if a status after the deadline still shows it missing.
@@ -344,8 +340,8 @@ Judgement judge(const std::vector<PlannedFault>& plan, const robot::Description&
         } else {
           v.observed = "no " + code_names(codes) + (stalls.empty() ? "" : " but in stalls") +
                        " within " + fmt("%.1f", v.expected.window_s) + " s (mode " +
-                       mode_name(at < s.size() ? s[at].mode : before.mode) + " at the injection)" +
-                       stalls;
+                       msg::mode_name(at < s.size() ? s[at].mode : before.mode) +
+                       " at the injection)" + stalls;
           v.ok = true;
           v.recovered = true;
           v.recovery_s = 0;
@@ -398,8 +394,14 @@ Judgement judge(const std::vector<PlannedFault>& plan, const robot::Description&
   for (const Episode& e : episodes) {
     if (e.attributed) continue;
     const double late_ms = sim_late_ms_near(t.sim_clock, s[e.first].utime);
-    UnplannedFault u{s[e.first].utime, s[e.first].fault_bits, e.latched, false, -1, late_ms,
-                     stall_explains(s[e.first].fault_bits, late_ms, robot), false};
+    UnplannedFault u{s[e.first].utime,
+                     s[e.first].fault_bits,
+                     e.latched,
+                     false,
+                     -1,
+                     late_ms,
+                     stall_explains(s[e.first].fault_bits, late_ms, robot),
+                     false};
     int64_t old_session = 0;
     for (std::size_t i = 0; i <= e.first; ++i) old_session = std::max(old_session, s[i].session_id);
     const std::size_t back = recovery_index(s, e.first, old_session);

@@ -36,17 +36,11 @@ struct OperatorOptions {
 
 const std::map<std::string, int8_t>& verbs() {
   static const std::map<std::string, int8_t> kVerbs = {{"hold", command_t::VERB_HOLD},
-                                                      {"resume", command_t::VERB_RESUME},
-                                                      {"estop", command_t::VERB_ESTOP},
-                                                      {"reset_fault", command_t::VERB_RESET_FAULT},
-                                                      {"shutdown", command_t::VERB_SHUTDOWN}};
+                                                       {"resume", command_t::VERB_RESUME},
+                                                       {"estop", command_t::VERB_ESTOP},
+                                                       {"reset_fault", command_t::VERB_RESET_FAULT},
+                                                       {"shutdown", command_t::VERB_SHUTDOWN}};
   return kVerbs;
-}
-
-const char* mode_name(int8_t mode) {
-  static const char* kNames[] = {"INIT",      "IDLE",  "RUNNING",   "HOLD",
-                                 "SAFE_IDLE", "FAULT", "RECOVERING"};
-  return mode >= 0 && mode <= 6 ? kNames[mode] : "UNKNOWN";
 }
 
 std::string describe(const S& s) {
@@ -54,7 +48,7 @@ std::string describe(const S& s) {
   for (int16_t k = 0; k < 64; ++k)
     if ((static_cast<uint64_t>(s.fault_bits) >> k) & 1U)
       codes += (codes.empty() ? "" : ", ") + std::string(msg::safety_code_name(k));
-  return std::string("mode ") + mode_name(s.mode) + (codes.empty() ? "" : " (" + codes + ")") +
+  return std::string("mode ") + msg::mode_name(s.mode) + (codes.empty() ? "" : " (" + codes + ")") +
          (s.held_by_command != 0 ? ", held by an operator" : "") +
          (s.attention.empty() ? "" : "; attention: " + s.attention);
 }
@@ -128,9 +122,9 @@ int run_operator(const OperatorOptions& o) {
                               ? now - status_at > std::chrono::milliseconds(500)
                               : status_at > sent_at && done(verb, *status);
     if (finished) {
-      std::printf("operator: %s done: %s\n", o.verb.c_str(),
-                  verb == command_t::VERB_SHUTDOWN ? "the controller stopped"
-                                                   : describe(*status).c_str());
+      std::printf(
+          "operator: %s done: %s\n", o.verb.c_str(),
+          verb == command_t::VERB_SHUTDOWN ? "the controller stopped" : describe(*status).c_str());
       return 0;
     }
     if (now > until) break;
@@ -151,18 +145,17 @@ int run_operator(const OperatorOptions& o) {
 
 void add_operator_command(CLI::App& app) {
   auto o = std::make_shared<OperatorOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "operator", "a person's command to a controller (hold, resume, estop, reset_fault, "
-                  "shutdown), sent until its status shows it done");
+  CLI::App* cmd =
+      app.add_subcommand("operator",
+                         "a person's command to a controller (hold, resume, estop, reset_fault, "
+                         "shutdown), sent until its status shows it done");
   std::string names;
   for (const auto& [name, v] : verbs()) names += (names.empty() ? "" : " | ") + name;
-  cmd->add_option("verb", o->verb, names)
-      ->required()
-      ->check(CLI::IsMember([] {
-        std::vector<std::string> v;
-        for (const auto& [name, code] : verbs()) v.push_back(name);
-        return v;
-      }()));
+  cmd->add_option("verb", o->verb, names)->required()->check(CLI::IsMember([] {
+    std::vector<std::string> v;
+    for (const auto& [name, code] : verbs()) v.push_back(name);
+    return v;
+  }()));
   cmd->add_option("--robot", o->robot_file, "robot description YAML (config/robots/)")
       ->required()
       ->check(CLI::ExistingFile);

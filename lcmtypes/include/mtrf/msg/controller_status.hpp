@@ -14,6 +14,10 @@ inline constexpr std::size_t kRejectReasons = 5;
 static_assert(controller_status_t::REJECT_NO_SESSION + 1 == kRejectReasons,
               "one count per REJECT_* reason");
 
+// The name of a controller_status_t.MODE_* value ("INIT", ..., "RECOVERING"), as docs/safety.md
+// writes it; "UNKNOWN" for any other value.
+const char* mode_name(int8_t mode);
+
 // A controller_status_t with the per-bus arrays sized and named from layout.bus_names, every
 // age -1, mode INIT, no rejections, auth_enabled 0 (the sender sets it).
 controller_status_t make_controller_status(const Layout& layout);

@@ -55,6 +55,10 @@ inline constexpr uint8_t kBadMotorBits =
     hw::protocol::fault::kLatchedMask | hw::protocol::fault::kDisabled;
 inline constexpr uint8_t kRecoverableMotorBits =
     hw::protocol::fault::kCommandTimeout | hw::protocol::fault::kDisabled;
+// A motor whose reply bits need a person (a driver, encoder, supply or temperature fault).
+constexpr bool motor_needs_person(uint8_t bits) {
+  return (bits & kBadMotorBits & ~kRecoverableMotorBits) != 0;
+}
 
 template <class T>
 using JointArray = std::array<T, kMaxJoints>;
@@ -79,7 +83,8 @@ struct ControllerConfig {
   int overrun_consecutive_max = 20;
   int overrun_single_max_periods = 5;
   safety::LimitRules limit_rules;
-  double safe_idle_gain_scale = 0.2;    // SAFE_IDLE: kp, kd scaled down (docs/design.md §6: low gains)
+  double safe_idle_gain_scale =
+      0.2;  // SAFE_IDLE: kp, kd scaled down (docs/design.md §6: low gains)
   double homed_tolerance_rad = 0.01;    // INIT -> IDLE once every joint is this close to home
   double homed_tolerance_rad_s = 0.05;  // ... and this slow
   int startup_listen_cycles = 5;        // cycles of zero commands before ENABLE (protocol §8)
@@ -158,7 +163,8 @@ struct ControllerChannels {
   Mailbox<StateSnapshot> state;       // RT -> comms
   Ring<safety::Event, 256> events;    // RT -> comms
   Ring<CycleSample, 4096> samples;    // RT loop -> comms
-  Mailbox<FaultRecord> fault_record;  // RT -> comms: the cycles before each FAULT (cycle_record.hpp)
+  Mailbox<FaultRecord>
+      fault_record;  // RT -> comms: the cycles before each FAULT (cycle_record.hpp)
 };
 
 class Controller {
@@ -260,7 +266,7 @@ class Controller {
   // FAULT: a latched cause damps (StopKind::Damp) until reset; else FAULT holds.
   bool fault_damping_ = false;
   uint8_t fault_motor_bits_ = 0;  // the motor bits of this FAULT's motor_fault events, or-ed
-  int64_t fault_cycles_ = 0;  // cycles in FAULT (the latch-clearing cadence)
+  int64_t fault_cycles_ = 0;      // cycles in FAULT (the latch-clearing cadence)
   // A fault other than a motor's (latched in the drive) was raised this cycle: a present cause.
   bool cause_present_ = false;
   TargetSet incoming_;
