@@ -5,6 +5,8 @@ function(mtrf_add_gtest name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main mtrf::options)
+  # Test helpers shared between components: "support/..." (tests/support/).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE MTRF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MTRF_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(NOT ARG_LABELS)

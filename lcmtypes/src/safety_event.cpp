@@ -17,48 +17,59 @@ safety_event_t make_safety_event(int16_t code, int32_t joint) {
   return m;
 }
 
+namespace {
+
+// Every safety code: its name (docs/safety.md) and, for a cause no controller leaves by itself,
+// what a person must do.
+struct CodeInfo {
+  int16_t code;
+  const char* name;
+  const char* persons_action;  // nullptr: the controller or the host's policy leaves it
+};
+
+using E = safety_event_t;
+constexpr CodeInfo kCodes[] = {
+    {E::CODE_POSITION_SOFT_LIMIT, "position_soft_limit", nullptr},
+    {E::CODE_POSITION_HARD_LIMIT, "position_hard_limit",
+     "bring the joint back inside its range and check why it left it"},
+    {E::CODE_VELOCITY_LIMIT, "velocity_limit", nullptr},
+    {E::CODE_TORQUE_CLAMP, "torque_clamp", nullptr},
+    {E::CODE_TORQUE_RATE_CLAMP, "torque_rate_clamp", nullptr},
+    {E::CODE_TEMPERATURE, "temperature", "let the motor cool and find why it overheated"},
+    {E::CODE_WORKSPACE, "workspace", nullptr},
+    {E::CODE_ACTION_TIMEOUT, "action_timeout", nullptr},
+    {E::CODE_ACTION_LOST, "action_lost", nullptr},
+    {E::CODE_REPLY_TIMEOUT, "reply_timeout", nullptr},
+    {E::CODE_DEADLINE_MISS, "deadline_miss", nullptr},
+    {E::CODE_ESTOP, "estop", "release the e-stop and reset the fault"},
+    {E::CODE_MOTOR_FAULT, "motor_fault", "check the motor's driver, encoder and supply"},
+    {E::CODE_BUS_OFF, "bus_off", "check the bus wiring and termination"},
+    {E::CODE_MOCAP_STALE, "mocap_stale", nullptr},
+    {E::CODE_MESSAGE_REJECTED, "message_rejected", nullptr},
+    {E::CODE_ENCODER_SPIKE, "encoder_spike", "check the joint's encoder and its cable"},
+    {E::CODE_HOMING_TIMEOUT, "homing_timeout",
+     "free the joint from what blocks it and reset the fault"},
+};
+
+const CodeInfo* find_code(int16_t code) {
+  for (const CodeInfo& c : kCodes)
+    if (c.code == code) return &c;
+  return nullptr;
+}
+
+}  // namespace
+
 const char* safety_code_name(int16_t code) {
-  using E = safety_event_t;
-  switch (code) {
-    case E::CODE_POSITION_SOFT_LIMIT: return "position_soft_limit";
-    case E::CODE_POSITION_HARD_LIMIT: return "position_hard_limit";
-    case E::CODE_VELOCITY_LIMIT: return "velocity_limit";
-    case E::CODE_TORQUE_CLAMP: return "torque_clamp";
-    case E::CODE_TORQUE_RATE_CLAMP: return "torque_rate_clamp";
-    case E::CODE_TEMPERATURE: return "temperature";
-    case E::CODE_WORKSPACE: return "workspace";
-    case E::CODE_ACTION_TIMEOUT: return "action_timeout";
-    case E::CODE_ACTION_LOST: return "action_lost";
-    case E::CODE_REPLY_TIMEOUT: return "reply_timeout";
-    case E::CODE_DEADLINE_MISS: return "deadline_miss";
-    case E::CODE_ESTOP: return "estop";
-    case E::CODE_MOTOR_FAULT: return "motor_fault";
-    case E::CODE_BUS_OFF: return "bus_off";
-    case E::CODE_MOCAP_STALE: return "mocap_stale";
-    case E::CODE_MESSAGE_REJECTED: return "message_rejected";
-    case E::CODE_ENCODER_SPIKE: return "encoder_spike";
-    case E::CODE_HOMING_TIMEOUT: return "homing_timeout";
-    default: return "unknown";
-  }
+  const CodeInfo* c = find_code(code);
+  return c != nullptr ? c->name : "unknown";
 }
 
 const char* persons_action(int16_t code) {
-  using E = safety_event_t;
-  switch (code) {
-    case E::CODE_ESTOP: return "release the e-stop and reset the fault";
-    case E::CODE_TEMPERATURE: return "let the motor cool and find why it overheated";
-    case E::CODE_ENCODER_SPIKE: return "check the joint's encoder and its cable";
-    case E::CODE_BUS_OFF: return "check the bus wiring and termination";
-    case E::CODE_MOTOR_FAULT: return "check the motor's driver, encoder and supply";
-    case E::CODE_POSITION_HARD_LIMIT:
-      return "bring the joint back inside its range and check why it left it";
-    case E::CODE_HOMING_TIMEOUT: return "free the joint from what blocks it and reset the fault";
-    default: return nullptr;
-  }
+  const CodeInfo* c = find_code(code);
+  return c != nullptr ? c->persons_action : nullptr;
 }
 
 Verdict validate(const safety_event_t& m, const Layout& layout) {
-  using E = safety_event_t;
   detail::Checker c("safety_event_t");
   c.at_least("utime", m.utime, int64_t{0});
   c.at_least("seq", m.seq, int64_t{0});

@@ -7,6 +7,7 @@ function(mtrf_add_process_test exe source test_name labels timeout)
   add_executable(${exe} ${source})
   target_link_libraries(${exe} PRIVATE mtrf::lcmtypes mtrf::robot_bindings GTest::gtest
                                        GTest::gtest_main mtrf::options)
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${exe} PRIVATE
     MTRF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MTRF_SIM_BRIDGE="$<TARGET_FILE:sim_bridge>"

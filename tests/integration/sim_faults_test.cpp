@@ -156,11 +156,22 @@ TEST_F(SimFaults, EncoderSpikeFaultsAndResetsAfterTheEncoderIsBack) {
   recover(S::FAULT_ENCODER_SPIKE, "arm_j3");
 }
 
-TEST_F(SimFaults, EstopCutsMotorPowerAndFaults) {
+// Fault: the e-stop chain cuts every drive's power. Reaction: FAULT (motor_fault) within 30
+// cycles; the arm's holding brakes keep every arm joint within 1 mrad of where it was for the
+// 2 s the power stays off (docs/safety.md "Stop categories"); reset once power is back.
+TEST_F(SimFaults, EstopCutsMotorPowerFaultsAndTheBrakesHoldTheArm) {
+  ASSERT_TRUE(run_cycles(10));
+  const std::vector<double> q0 = host->q_measured;
+  ASSERT_EQ(q0.size(), d.joints.size());
   const int64_t cycles = cycles_to_fault(S::FAULT_ESTOP, "", 0, 0);
   ASSERT_GE(cycles, 0) << ctrl->log();
   EXPECT_LE(cycles, 30);
   EXPECT_TRUE(fault_bit(safety_event_t::CODE_MOTOR_FAULT)) << "UNDER_VOLTAGE on every drive";
+  ASSERT_TRUE(run_cycles(2000));
+  for (int j : d.arm_joints()) {
+    const auto k = static_cast<std::size_t>(j);
+    EXPECT_NEAR(host->q_measured[k], q0[k], 0.001) << d.joints[k].name << " braked";
+  }
   recover(S::FAULT_ESTOP, "");
 }
 

@@ -4,9 +4,6 @@
 // through scripts/netns-run). It checks the behaviours docs/design.md §4 and §6 promise a host,
 // with deadlines, and that a killed sim_bridge faults the controller.
 
-#include <poll.h>
-#include <sys/socket.h>
-#include <sys/un.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -29,6 +25,7 @@
 #include "mtrf/robot_bindings/bindings.hpp"
 #include "mtrf/robot_description/loader.hpp"
 #include "process.hpp"
+#include "support/notify_socket.hpp"
 
 namespace mtrf {
 namespace {
@@ -340,39 +337,6 @@ TEST(SimInTheLoop, SigtermWhileRunningHoldsThenExits) {
 namespace mtrf {
 namespace {
 
-// systemd's side of the notification protocol: a datagram socket in the abstract namespace,
-// named in NOTIFY_SOCKET for the processes this test starts.
-class NotifySocket {
- public:
-  explicit NotifySocket(const std::string& name) {
-    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    sockaddr_un a{};
-    a.sun_family = AF_UNIX;
-    std::memcpy(a.sun_path + 1, name.data(), name.size());
-    bound_ = ::bind(fd_, reinterpret_cast<sockaddr*>(&a),
-                    static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name.size())) == 0;
-  }
-  ~NotifySocket() { ::close(fd_); }
-  bool bound() const { return bound_; }
-  // Datagrams received within `window`, in order.
-  std::vector<std::string> receive_for(std::chrono::milliseconds window) {
-    std::vector<std::string> out;
-    const auto until = testing::Clock::now() + window;
-    while (testing::Clock::now() < until) {
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 20) <= 0) continue;
-      char buf[256];
-      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-      if (n > 0) out.emplace_back(buf, static_cast<std::size_t>(n));
-    }
-    return out;
-  }
-
- private:
-  int fd_ = -1;
-  bool bound_ = false;
-};
-
 // The controller under systemd (config/systemd/mtrf-rt-controller.service: Type=notify,
 // WatchdogSec): realtime with the sim, it says READY=1 once its RT loop runs, pings WATCHDOG=1
 // at half the watchdog interval (here 200 ms: every 100 ms, at least 5 in 2 s allowing for
@@ -382,12 +346,12 @@ TEST(SimInTheLoop, RealtimeControllerTellsSystemdItRunsAndPingsItsWatchdog) {
     GTEST_SKIP() << "not inside scripts/netns-run: no multicast on the host network";
   const std::string root = MTRF_SOURCE_DIR;
   const std::string robot = root + "/config/robots/pincer.yaml";
-  NotifySocket systemd("mtrf-notify-" + std::to_string(::getpid()));
+  test::NotifySocket systemd("mtrf-notify-" + std::to_string(::getpid()));
   ASSERT_TRUE(systemd.bound());
   testing::Process sim({MTRF_SIM_BRIDGE, "--robot", robot, "--scene",
                         root + "/models/scenes/pincer_drawer.xml", "--lcm-url", kUrl},
                        log_path("notify_sim"));
-  ::setenv("NOTIFY_SOCKET", ("@mtrf-notify-" + std::to_string(::getpid())).c_str(), 1);
+  ::setenv("NOTIFY_SOCKET", systemd.address().c_str(), 1);
   ::setenv("WATCHDOG_USEC", "200000", 1);
   testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--no-auth",
                          "--lcm-url", kUrl},

@@ -178,6 +178,14 @@ TEST(LoadDescriptionRules, HomeMustLieInsideTheRangeLessTheSoftMargin) {
                                      "position range less the soft margin [0.05, 0.95] (line 57)"});
 }
 
+TEST(LoadDescriptionRules, AHoldingBrakeIsOptionalAndNeverNegative) {
+  const std::string path = source_path("tests/robot_description/minimal.yaml");
+  for (const auto& j : load_description(path).joints) EXPECT_EQ(j.holding_brake_Nm, 0.0) << j.name;
+  EXPECT_EQ(errors_with("home_rad: 0.2", "home_rad: 0.2\n    holding_brake_Nm: -1"),
+            std::vector<std::string>{
+                "mem.yaml: joints[1].holding_brake_Nm = -1: must be >= 0 (line 58)"});
+}
+
 TEST(LoadDescriptionRules, SoftMarginMustBeLessThanHalfTheRange) {
   EXPECT_EQ(errors_with("soft_margin_rad: 0.05\n      velocity_rad_s: 4.0",
                         "soft_margin_rad: 0.5\n      velocity_rad_s: 4.0"),

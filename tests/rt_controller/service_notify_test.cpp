@@ -3,15 +3,14 @@
 // the RT loop's cycle count advances, so a wedged loop stops the pings and systemd restarts it.
 #include "mtrf/rt_controller/service_notify.hpp"
 
-#include <sys/socket.h>
-#include <sys/un.h>
 #include <unistd.h>
 
 #include <cstdlib>
-#include <cstring>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "support/notify_socket.hpp"
 
 namespace mtrf::rt {
 namespace {
@@ -19,38 +18,18 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-// A bound datagram socket standing in for systemd's, in the abstract namespace.
-class FakeSystemd {
+// systemd's socket, named in NOTIFY_SOCKET with a 200 ms watchdog for the notifier under test.
+class FakeSystemd : public test::NotifySocket {
  public:
-  FakeSystemd() {
-    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    name_ = "mtrf-notify-test-" + std::to_string(::getpid());
-    sockaddr_un a{};
-    a.sun_family = AF_UNIX;
-    std::memcpy(a.sun_path + 1, name_.data(), name_.size());
-    bound_ = ::bind(fd_, reinterpret_cast<sockaddr*>(&a),
-                    static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name_.size())) == 0;
-    ::setenv("NOTIFY_SOCKET", ("@" + name_).c_str(), 1);
+  FakeSystemd() : NotifySocket("mtrf-notify-test-" + std::to_string(::getpid())) {
+    ::setenv("NOTIFY_SOCKET", address().c_str(), 1);
     ::setenv("WATCHDOG_USEC", "200000", 1);  // 200 ms
     ::unsetenv("WATCHDOG_PID");
   }
   ~FakeSystemd() {
     ::unsetenv("NOTIFY_SOCKET");
     ::unsetenv("WATCHDOG_USEC");
-    ::close(fd_);
   }
-  bool bound() const { return bound_; }
-  // The next datagram ("" if none is waiting).
-  std::string next() {
-    char buf[256];
-    const ssize_t n = ::recv(fd_, buf, sizeof buf, MSG_DONTWAIT);
-    return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
-  }
-
- private:
-  int fd_ = -1;
-  bool bound_ = false;
-  std::string name_;
 };
 
 TEST(ServiceNotifier, SaysReadyAndStoppingAndPingsOnlyWhileTheLoopAdvances) {
