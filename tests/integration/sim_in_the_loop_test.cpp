@@ -4,8 +4,6 @@
 // through scripts/netns-run). It checks the behaviours docs/design.md §4 and §6 promise a host,
 // with deadlines, and that a killed sim_bridge faults the controller.
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -353,9 +352,9 @@ TEST(SimInTheLoop, RealtimeControllerTellsSystemdItRunsAndPingsItsWatchdog) {
                        log_path("notify_sim"));
   ::setenv("NOTIFY_SOCKET", systemd.address().c_str(), 1);
   ::setenv("WATCHDOG_USEC", "200000", 1);
-  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--no-auth",
-                         "--lcm-url", kUrl},
-                        log_path("notify_ctrl"));
+  testing::Process ctrl(
+      {MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--no-auth", "--lcm-url", kUrl},
+      log_path("notify_ctrl"));
   ::unsetenv("NOTIFY_SOCKET");
   ::unsetenv("WATCHDOG_USEC");
   const std::vector<std::string> first = systemd.receive_for(3000ms);

@@ -3,10 +3,9 @@
 // the RT loop's cycle count advances, so a wedged loop stops the pings and systemd restarts it.
 #include "mtrf/rt_controller/service_notify.hpp"
 
-#include <unistd.h>
-
 #include <cstdlib>
 #include <string>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 

@@ -3,15 +3,14 @@
 // bound in the abstract namespace under `name`; a process finds it through
 // NOTIFY_SOCKET="@<name>", which the test sets. Test-only (allocates, blocks in receive_for).
 
-#include <poll.h>
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstddef>
 #include <cstring>
+#include <poll.h>
 #include <string>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
 #include <vector>
 
 namespace mtrf::test {
@@ -23,10 +22,10 @@ class NotifySocket {
     sockaddr_un a{};
     a.sun_family = AF_UNIX;
     std::memcpy(a.sun_path + 1, name_.data(), name_.size());
-    bound_ = fd_ >= 0 &&
-             ::bind(fd_, reinterpret_cast<sockaddr*>(&a),
-                    static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name_.size())) ==
-                 0;
+    bound_ =
+        fd_ >= 0 &&
+        ::bind(fd_, reinterpret_cast<sockaddr*>(&a),
+               static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name_.size())) == 0;
   }
   ~NotifySocket() {
     if (fd_ >= 0) ::close(fd_);
