@@ -83,8 +83,8 @@ struct ControllerConfig {
   int overrun_consecutive_max = 20;
   int overrun_single_max_periods = 5;
   safety::LimitRules limit_rules;
-  double safe_idle_gain_scale =
-      0.2;  // SAFE_IDLE: kp, kd scaled down (docs/design.md §6: low gains)
+  // SAFE_IDLE: kp, kd scaled down (docs/design.md §6: low gains).
+  double safe_idle_gain_scale = 0.2;
   double homed_tolerance_rad = 0.01;    // INIT -> IDLE once every joint is this close to home
   double homed_tolerance_rad_s = 0.05;  // ... and this slow
   int startup_listen_cycles = 5;        // cycles of zero commands before ENABLE (protocol §8)
@@ -163,8 +163,8 @@ struct ControllerChannels {
   Mailbox<StateSnapshot> state;       // RT -> comms
   Ring<safety::Event, 256> events;    // RT -> comms
   Ring<CycleSample, 4096> samples;    // RT loop -> comms
-  Mailbox<FaultRecord>
-      fault_record;  // RT -> comms: the cycles before each FAULT (cycle_record.hpp)
+  // RT -> comms: the cycles before each FAULT (cycle_record.hpp).
+  Mailbox<FaultRecord> fault_record;
 };
 
 class Controller {
