@@ -168,6 +168,7 @@ const wire::Schema& schema_of<controller_status_t>() {
       {"auth_enabled", Kind::boolean, 1, -1},
       {"held_by_command", Kind::boolean, 1, -1},
       {"attention", Kind::string, 1, -1},
+      {"reset_blocked", Kind::string, 1, -1},
   };
   static const wire::Schema kSchema{"controller_status_t", controller_status_t::getHash(), kFields};
   return kSchema;

@@ -223,6 +223,33 @@ std::string Comms::attention() const {
   return out;
 }
 
+// CTRL_STATUS.reset_blocked: in FAULT, what a reset_fault now would be refused for.
+std::string Comms::reset_blocked() const {
+  const int j = state_.reset_block_joint;
+  const std::string joint = j >= 0 && static_cast<std::size_t>(j) < d_->joints.size()
+                                ? "joint '" + d_->joints[static_cast<std::size_t>(j)].name + "'"
+                                : std::string("no joint");
+  char values[96] = "";
+  if (j >= 0 && static_cast<std::size_t>(j) < d_->joints.size()) {
+    const auto k = static_cast<std::size_t>(j);
+    std::snprintf(values, sizeof values, " (q %.4f rad, qd %.3f rad/s, %.1f C)", state_.q_rad[k],
+                  state_.qd_rad_s[k], state_.temperature_C[k]);
+  }
+  switch (state_.reset_block) {
+    case ResetBlock::None: return "";
+    case ResetBlock::NotHeard: return "start-up has not heard from every joint";
+    case ResetBlock::CausePresent:
+      return std::string(msg::safety_code_name(static_cast<int16_t>(state_.reset_block_code))) +
+             " raised this cycle" + (j >= 0 ? " on " + joint : std::string());
+    case ResetBlock::OutsideLimits: return joint + " outside its hard limits" + values;
+    case ResetBlock::NoReply: return joint + " did not reply this cycle";
+    case ResetBlock::MovingOutsideBox:
+      return "the end effector is outside the box and " + joint + " is moving" + values +
+             ": reset once every joint is still";
+  }
+  return "";
+}
+
 void Comms::collect() {
   if (channels_->state.read(state_)) have_state_ = true;
   CycleSample s;
@@ -310,6 +337,7 @@ void Comms::publish_status(int64_t now_ns) {
   status_.auth_enabled = config_.key.enabled() ? 1 : 0;
   status_.held_by_command = state_.held_by_command ? 1 : 0;
   status_.attention = attention();
+  status_.reset_blocked = reset_blocked();
   status_.last_reject_reason =
       !action_gate_.refusals().last_reason.empty()    ? action_gate_.refusals().last_reason
       : !command_gate_.refusals().last_reason.empty() ? command_gate_.refusals().last_reason

@@ -53,8 +53,8 @@ ControllerConfig checked(ControllerConfig c, const JointBus& bus) {
     throw std::invalid_argument(
         "Controller: recovery_timeout_s and homing_timeout_s must be > 0, "
         "recovery_start_velocity_max_rad_s >= 0 and "
-        "startup_enable_timeout_cycles >= " + std::to_string(10 * kEnableRepeatCycles) +
-        " (ten ENABLE repeats)");
+        "startup_enable_timeout_cycles >= " +
+        std::to_string(10 * kEnableRepeatCycles) + " (ten ENABLE repeats)");
   }
   return c;
 }
@@ -149,14 +149,14 @@ void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
       ever_replied_[j] = true;
     }
   }
-  cause_present_ = false;
+  present_cause_ = safety::FaultCode::None;
+  present_cause_joint_ = -1;
   const bool starting = step_startup_rt();
   safety::Event e;
   // The measurement checks, in start-up too once every joint has answered (before that, a joint
   // not heard from has no reading to check, and no motor is enabled yet).
   if (startup_ != Startup::Listening) {
-    if (!hard_.check_rt(q_.data(), qd_.data(), temperature_.data(), e, replied_.get()))
-      fault_rt(e);
+    if (!hard_.check_rt(q_.data(), qd_.data(), temperature_.data(), e, replied_.get())) fault_rt(e);
     for (std::size_t b = 0; b < bus_->bus_count(); ++b) {
       if (bus_->bus(b).state_rt() == hw::BusState::kBusOff) {
         e = safety::Event{};
@@ -270,8 +270,9 @@ void Controller::update_model_rt() {
 void Controller::apply_commands_rt(int64_t now_ns) {
   while (channels_->commands.pop(request_)) {
     // reset_fault is judged on the present state (reset_check_rt, controller_fault.cpp).
-    const safety::ResetCheck check =
-        request_.verb == safety::Verb::ResetFault ? reset_check_rt() : safety::ResetCheck::Outside;
+    const safety::ResetCheck check = request_.verb == safety::Verb::ResetFault
+                                         ? reset_check_rt().check
+                                         : safety::ResetCheck::Outside;
     const safety::Mode before = modes_.mode();
     const bool starting =
         request_.verb == safety::Verb::StartSession || request_.verb == safety::Verb::Resume;
@@ -375,9 +376,8 @@ void Controller::choose_limiter_target_rt() {
     // found it: fingers driven home against contact that let go would snap. A robot without an
     // arm (the gantry pincer) brings every joint home.
     const bool homing =
-        !stopping_ &&
-        (mode == safety::Mode::Init ||
-         (mode == safety::Mode::Recovering && (config_.joints[j].arm || !has_arm_joints_)));
+        !stopping_ && (mode == safety::Mode::Init || (mode == safety::Mode::Recovering &&
+                                                      (config_.joints[j].arm || !has_arm_joints_)));
     lim_in_.target_position[j] = mode == safety::Mode::Running ? action_target_[j]
                                  : homing                      ? config_.joints[j].home_rad
                                                                : hold_target_[j];
@@ -460,7 +460,7 @@ void Controller::compute_torques_rt() {
     for (std::size_t j = 0; j < n_; ++j) {
       const JointConfig& jc = config_.joints[j];
       const bool held = clean_after_ack_[j];
-      tau_[j] = !held ? 0.0
+      tau_[j] = !held  ? 0.0
                 : damp ? -jc.kd_Nm_s_per_rad * qd_[j]
                        : jc.kp_Nm_per_rad * (startup_hold_rad_[j] - q_[j]) -
                              jc.kd_Nm_s_per_rad * qd_[j] + (jc.arm ? tau_g_[j] : 0.0);
@@ -561,6 +561,11 @@ void Controller::step_rt(int64_t now_ns, int64_t lateness_ns) noexcept {
   state_.motors_enabled = startup_ == Startup::Running;
   state_.commands_refused = commands_refused_;
   state_.last_command_result = last_command_result_;
+  const ResetVerdict reset = state_.mode == safety::Mode::Fault ? reset_check_rt() : ResetVerdict{};
+  state_.reset_block = reset.block;
+  state_.reset_block_joint = reset.joint;
+  state_.reset_block_code =
+      reset.block == ResetBlock::CausePresent ? present_cause_ : safety::FaultCode::None;
   for (std::size_t j = 0; j < n_; ++j) {
     state_.q_rad[j] = q_[j];
     state_.qd_rad_s[j] = qd_[j];

@@ -31,7 +31,8 @@ void Controller::fault_rt(const safety::Event& e) {
     }
     fault_motor_bits_ |= bits;
   } else {
-    cause_present_ = true;
+    present_cause_ = e.code;
+    present_cause_joint_ = e.joint;
     if (safety::stop_kind(e.code) == safety::StopKind::Damp) fault_damping_ = true;
   }
   modes_.fault_rt(e, events_);
@@ -67,21 +68,25 @@ void Controller::clear_motor_latches_rt() {
   bus_->broadcast_rt(off ? hw::protocol::Verb::kEnable : hw::protocol::Verb::kClearFaults);
 }
 
-safety::ResetCheck Controller::reset_check_rt() const {
+Controller::ResetVerdict Controller::reset_check_rt() const {
   // Every latched cause has gone: no fault was raised this cycle (a motor's latched bits aside:
   // the reset's ENABLE clears them), fresh replies from every joint, every joint inside its
   // hard limits. Then inside the box: IDLE; outside and still: RECOVERING.
-  if (startup_ == Startup::Listening || cause_present_) return safety::ResetCheck::Outside;
-  bool inside = hard_.inside_rt(q_.data(), qd_.data(), temperature_.data());
-  for (std::size_t j = 0; j < n_ && inside; ++j) inside = replied_[j];
-  if (!inside) return safety::ResetCheck::Outside;
+  using safety::ResetCheck;
+  if (startup_ == Startup::Listening) return {ResetCheck::Outside, ResetBlock::NotHeard, -1};
+  if (present_cause_ != safety::FaultCode::None)
+    return {ResetCheck::Outside, ResetBlock::CausePresent, present_cause_joint_};
+  const int outside = hard_.first_outside_rt(q_.data(), qd_.data(), temperature_.data());
+  if (outside >= 0) return {ResetCheck::Outside, ResetBlock::OutsideLimits, outside};
+  for (std::size_t j = 0; j < n_; ++j)
+    if (!replied_[j]) return {ResetCheck::Outside, ResetBlock::NoReply, static_cast<int>(j)};
   if (!workspace_ || !ee_valid_ || workspace_->contains_rt(ee_m_, config_.workspace_fault_margin_m))
-    return safety::ResetCheck::Inside;
+    return {ResetCheck::Inside, ResetBlock::None, -1};
   for (std::size_t j = 0; j < n_; ++j) {
-    if (!(std::abs(qd_[j]) <= config_.recovery_start_velocity_max_rad_s))
-      return safety::ResetCheck::Outside;  // still moving: reset_fault once still
+    if (!(std::abs(qd_[j]) <= config_.recovery_start_velocity_max_rad_s))  // reset once still
+      return {ResetCheck::Outside, ResetBlock::MovingOutsideBox, static_cast<int>(j)};
   }
-  return safety::ResetCheck::WorkspaceOnly;
+  return {ResetCheck::WorkspaceOnly, ResetBlock::None, -1};
 }
 
 }  // namespace mtrf::rt

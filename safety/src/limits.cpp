@@ -110,8 +110,8 @@ bool HardLimitMonitor::check_rt(const double* q_rad, const double* qd_rad_s,
       fault = joint_event(FaultCode::Temperature, j, temperature_C[j], l.temperature_max_C,
                           Reaction::Fault, Mode::Fault, true);
       ok = false;
-    } else if (const double step_max = l.velocity_rad_s * dt_s_ * rules_.encoder_spike_factor *
-                                       cycles_since_[j];
+    } else if (const double step_max =
+                   l.velocity_rad_s * dt_s_ * rules_.encoder_spike_factor * cycles_since_[j];
                (fresh == nullptr || fresh[j]) && have_previous_[j] != 0 &&
                !(std::abs(q - q_previous_[j]) <= step_max)) {
       fault = joint_event(FaultCode::EncoderSpike, j, q - q_previous_[j], step_max, Reaction::Fault,
@@ -128,15 +128,16 @@ bool HardLimitMonitor::check_rt(const double* q_rad, const double* qd_rad_s,
   return ok;
 }
 
-bool HardLimitMonitor::inside_rt(const double* q_rad, const double* qd_rad_s,
-                                 const double* temperature_C) const {
+int HardLimitMonitor::first_outside_rt(const double* q_rad, const double* qd_rad_s,
+                                       const double* temperature_C) const {
   for (std::size_t j = 0; j < limits_.size(); ++j) {
     const JointLimits& l = limits_[j];
-    if (!(q_rad[j] >= l.position_min_rad && q_rad[j] <= l.position_max_rad)) return false;
-    if (!(std::abs(qd_rad_s[j]) <= l.velocity_rad_s * rules_.velocity_fault_factor)) return false;
-    if (!(temperature_C[j] <= l.temperature_max_C)) return false;
+    if (!(q_rad[j] >= l.position_min_rad && q_rad[j] <= l.position_max_rad) ||
+        !(std::abs(qd_rad_s[j]) <= l.velocity_rad_s * rules_.velocity_fault_factor) ||
+        !(temperature_C[j] <= l.temperature_max_C))
+      return static_cast<int>(j);
   }
-  return true;
+  return -1;
 }
 
 TorqueLimiter::TorqueLimiter(std::vector<JointLimits> limits, double dt_s)

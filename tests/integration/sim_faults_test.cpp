@@ -90,16 +90,18 @@ class SimFaults : public ::testing::Test {
         }
       }
     }
-    ASSERT_TRUE(wait_mode(C::MODE_IDLE, 10s)) << "events: " <<
+    ASSERT_TRUE(wait_mode(C::MODE_IDLE, 10s))
+        << "events: " <<
         [&] {
           std::string all;
           for (const auto& e : host->events) all += e + "; ";
           return all;
-        }() << "\noutside: " << outside << " not back to IDLE after reset_fault: mode "
-                                              << int{host->status->mode} << ", fault bits "
-                                              << host->status->fault_bits << ", worst reply joint "
-                                              << host->status->worst_reply_joint << "\n"
-                                              << ctrl->log() << sim->log();
+        }()
+        << "\noutside: " << outside << " not back to IDLE after reset_fault: mode "
+        << int{host->status->mode} << ", fault bits " << host->status->fault_bits
+        << ", worst reply joint " << host->status->worst_reply_joint
+        << ", the controller: " << host->status->reset_blocked << "\n"
+        << ctrl->log() << sim->log();
     EXPECT_EQ(host->status->fault_bits, 0);
     RecordProperty("reset_retries", reset_retries);
   }
@@ -146,6 +148,26 @@ TEST_F(SimFaults, BusOffFaultsOnMissingRepliesAndRecoversWhenTheBusReturns) {
   EXPECT_TRUE(fault_bit(safety_event_t::CODE_REPLY_TIMEOUT));
   host->spin(100ms);  // the 50 ms bus-off has expired by itself
   recover(S::FAULT_ALL, "");
+}
+
+// Fault: a bus silent until cleared. Reaction: FAULT (reply_timeout); while it lasts CTRL_STATUS
+// says why a reset_fault would be refused, naming a joint on that bus, within 0.5 s; once the bus
+// is back and the reset accepted, it says nothing.
+TEST_F(SimFaults, WhileABusIsSilentCtrlStatusSaysWhyAResetWouldBeRefused) {
+  ASSERT_GE(cycles_to_fault(S::FAULT_BUS_OFF, "fingers12", 0, 0), 0) << ctrl->log();
+  ASSERT_TRUE(host->spin_until([&] { return !host->status->reset_blocked.empty(); }, 500ms));
+  const std::string why = host->status->reset_blocked;
+  const std::string lead = "joint '", tail = "' did not reply this cycle";
+  ASSERT_EQ(why.rfind(lead, 0), 0U) << why;
+  ASSERT_GT(why.size(), lead.size() + tail.size()) << why;
+  ASSERT_EQ(why.substr(why.size() - tail.size()), tail) << why;
+  const std::string joint = why.substr(lead.size(), why.size() - lead.size() - tail.size());
+  const auto named = std::find_if(d.joints.begin(), d.joints.end(),
+                                  [&](const robot::Joint& j) { return j.name == joint; });
+  ASSERT_NE(named, d.joints.end()) << why;
+  EXPECT_EQ(named->bus, "fingers12") << why;
+  recover(S::FAULT_ALL, "");
+  EXPECT_EQ(host->status->reset_blocked, "");
 }
 
 TEST_F(SimFaults, EncoderSpikeFaultsAndResetsAfterTheEncoderIsBack) {

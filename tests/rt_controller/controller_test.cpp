@@ -121,7 +121,8 @@ TEST(ControllerStartup, FaultsNamingAMotorThatNeverAnswers) {
   int faulted_at = -1;
   for (int i = 1; i <= 6000 && faulted_at < 0; ++i) {
     rig.cycle();
-    ASSERT_FALSE(any_torque_commanded(rig.state(), rig.n)) << "a command before every joint answered";
+    ASSERT_FALSE(any_torque_commanded(rig.state(), rig.n))
+        << "a command before every joint answered";
     if (rig.mode() == Mode::Fault) faulted_at = i;
   }
   ASSERT_GT(faulted_at, 0) << "INIT waited forever";
@@ -148,7 +149,8 @@ TEST(ControllerStartup, FaultsNamingAMotorThatNeverAnswers) {
 TEST(ControllerStartup, HomingBlockedByAJointHeldAwayFaultsNamingIt) {
   LoopbackRig rig;
   rig.config.homing_timeout_s = 2.0;
-  rig.controller = std::make_unique<Controller>(rig.config, *rig.joint_bus, rig.gravity, rig.channels);
+  rig.controller =
+      std::make_unique<Controller>(rig.config, *rig.joint_bus, rig.gravity, rig.channels);
   constexpr std::size_t kJoint = 8;
   rig.q[kJoint] = rig.home()[kJoint] - 0.3;
   rig.external_Nm.assign(rig.n, 0.0);
@@ -280,7 +282,8 @@ TEST_F(RunningController, AFaultHandsOverTheRecordOfTheCyclesBeforeIt) {
   const CycleRecord& last = r.cycles[kRecordCycles - 1];
   EXPECT_EQ(last.cycle, r.fault_cycle);
   int silent = 0;
-  for (int k = kRecordCycles - 1; k >= 0 && r.cycles[static_cast<std::size_t>(k)].replied_mask == 0; --k)
+  for (int k = kRecordCycles - 1; k >= 0 && r.cycles[static_cast<std::size_t>(k)].replied_mask == 0;
+       --k)
     ++silent;
   EXPECT_EQ(silent, rig.config.reply_missing_cycles);
   for (int k = kRecordCycles - silent; k < kRecordCycles; ++k) {
@@ -546,10 +549,15 @@ TEST_F(RunningController, ResetFaultIsRefusedWhileAJointIsOutsideItsRange) {
   EXPECT_EQ(rig.mode(), Mode::Fault);
   EXPECT_EQ(rig.state().last_command_result,
             static_cast<int64_t>(safety::CommandResult::RefusedOutsideLimits));
+  // CTRL_STATUS names why: the hard-limit check raises the fault again every cycle it is out.
+  EXPECT_EQ(rig.state().reset_block, ResetBlock::CausePresent);
+  EXPECT_EQ(rig.state().reset_block_code, FaultCode::PositionHardLimit);
+  EXPECT_EQ(rig.state().reset_block_joint, 2);
   push_to(start);
   const double still_s = rig.run_until(
       [&] { return std::abs(rig.qd[2]) < 0.01 && rig.q[2] < lim.position_max_rad; }, 2.0);
   ASSERT_GT(still_s, 0.0);
+  EXPECT_EQ(rig.state().reset_block, ResetBlock::None);
   rig.command(Verb::ResetFault, 0);
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Idle)
@@ -618,7 +626,8 @@ struct GravityRig {
 TEST(ControllerStartup, JointsAlreadyEnabledAreHeldAgainstGravityWhileAnotherIsEnabled) {
   GravityRig g;
   LoopbackRig& rig = g.rig;
-  rig.controller = std::make_unique<Controller>(rig.config, *rig.joint_bus, g.gravity, rig.channels);
+  rig.controller =
+      std::make_unique<Controller>(rig.config, *rig.joint_bus, g.gravity, rig.channels);
   rig.plant_gravity = &g.plant_gravity;
   rig.q = rig.home();
   constexpr int kJoint = 9;  // a finger
@@ -632,7 +641,8 @@ TEST(ControllerStartup, JointsAlreadyEnabledAreHeldAgainstGravityWhileAnotherIsE
     if (q_enabled.empty()) {
       bool others = true;
       for (std::size_t j = 0; j < rig.n; ++j)
-        others = others && (static_cast<int>(j) == kJoint || rig.firmware->enabled(static_cast<int>(j)));
+        others =
+            others && (static_cast<int>(j) == kJoint || rig.firmware->enabled(static_cast<int>(j)));
       if (others) q_enabled = rig.q;
       continue;
     }
@@ -673,9 +683,8 @@ TEST(ControllerStartup, AJointPastItsRangeAtPowerOnFaultsBeforeItIsDriven) {
   ASSERT_GT(faulted_at, 0) << "homed a joint that was past its range";
   EXPECT_LE(faulted_at, rig.config.startup_listen_cycles + 3);
   const auto events = rig.events();
-  const auto e = std::find_if(events.begin(), events.end(), [](const auto& x) {
-    return x.code == FaultCode::PositionHardLimit;
-  });
+  const auto e = std::find_if(events.begin(), events.end(),
+                              [](const auto& x) { return x.code == FaultCode::PositionHardLimit; });
   ASSERT_NE(e, events.end());
   EXPECT_EQ(e->joint, kJoint);
 }
@@ -704,13 +713,18 @@ TEST(ControllerWorkspace, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdle) {
   LoopbackRig& rig = g.rig;
   ASSERT_GT(g.swing_out_of_the_box(), 0.0);
   ASSERT_EQ(rig.state().fault_bits, safety::fault_bit(FaultCode::Workspace));
-  // Refused while the arm still brakes, accepted once still.
+  // Refused while the arm still brakes (and CTRL_STATUS says so), accepted once still.
   rig.command(Verb::ResetFault, 0);
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Fault);
+  EXPECT_EQ(rig.state().reset_block, ResetBlock::MovingOutsideBox);
+  ASSERT_GE(rig.state().reset_block_joint, 0);
+  EXPECT_GT(std::abs(rig.qd[static_cast<std::size_t>(rig.state().reset_block_joint)]),
+            rig.config.recovery_start_velocity_max_rad_s);
   ASSERT_GT(g.run_until_still(20.0), 0.0) << "the arm never came to rest";
   ASSERT_EQ(rig.state().fault_bits, safety::fault_bit(FaultCode::Workspace))
       << "the stop latched another fault";
+  EXPECT_EQ(rig.state().reset_block, ResetBlock::None) << "still and only the box is left";
   rig.events();
   rig.command(Verb::ResetFault, 0);
   rig.cycle();
@@ -828,8 +842,8 @@ TEST(ControllerFaultHold, AMultiCauseFaultOutsideTheBoxRecoversToRunning) {
   rig.run_for(0.01);
   rig.frames_lost = false;
   ASSERT_GT(g.run_until_still(5.0), 0.0) << "the hold never came to rest";
-  const uint64_t both = safety::fault_bit(FaultCode::Workspace) |
-                        safety::fault_bit(FaultCode::ReplyTimeout);
+  const uint64_t both =
+      safety::fault_bit(FaultCode::Workspace) | safety::fault_bit(FaultCode::ReplyTimeout);
   ASSERT_EQ(rig.state().fault_bits & both, both);
   rig.command(Verb::ResetFault, 0);
   rig.cycle();

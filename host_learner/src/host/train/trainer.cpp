@@ -396,14 +396,17 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
               return true;
             if (t >= next_try) {
               const auto& st = r.env->status();
-              if (!fault_policy_
-                       .judge(st ? st->fault_bits : 0, r.env->motor_fault_bits())
-                       .reset) {
+              if (!fault_policy_.judge(st ? st->fault_bits : 0, r.env->motor_fault_bits()).reset) {
                 not_ours = true;  // a cause the policy does not reset came meanwhile
                 return true;
               }
               r.env->send_command(command_t::VERB_RESET_FAULT);
-              ++attempts;
+              if (++attempts % 20 == 0 && st) {
+                std::fprintf(stderr, "train: %s: %d reset_fault so far; the controller: %s\n",
+                             r.id.c_str(), attempts,
+                             st->reset_blocked.empty() ? "a reset would be accepted now"
+                                                       : st->reset_blocked.c_str());
+              }
               next_try = t + std::chrono::milliseconds(250);
             }
             return t > until;
@@ -417,12 +420,15 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
       if (not_ours) judge(why.what());
       if (r.env->status() && r.env->status()->mode == controller_status_t::MODE_FAULT) {
         const auto& seen = r.env->newest_observation();
-        throw RobotError(RobotError::Kind::Fault,
-                         "still in FAULT (fault bits " +
-                             std::to_string(r.env->status()->fault_bits) + ") after " +
-                             std::to_string(attempts) + " reset_fault in " +
-                             std::to_string(o_.reconnect_s.count()) + " s; " +
-                             (seen ? describe_measured_state(robot_, *seen) : "no observation"));
+        throw RobotError(
+            RobotError::Kind::Fault,
+            "still in FAULT (fault bits " + std::to_string(r.env->status()->fault_bits) +
+                ") after " + std::to_string(attempts) + " reset_fault in " +
+                std::to_string(o_.reconnect_s.count()) + " s (the controller: " +
+                (r.env->status()->reset_blocked.empty()
+                     ? std::string("a reset would be accepted now")
+                     : r.env->status()->reset_blocked) +
+                "); " + (seen ? describe_measured_state(robot_, *seen) : "no observation"));
       }
       r.env->clear_fault_record();
       begin_session(r);
@@ -470,11 +476,11 @@ void Trainer::wait_for_person(RobotRun& r, const RobotError& why) {
     if (s && s->mode != controller_status_t::MODE_FAULT) break;
     if (Clock::now() > next_note) {
       next_note += std::chrono::minutes(1);
-      std::fprintf(stderr, "train: %s still in FAULT after %lld s, waiting for a person: %s\n",
-                   r.id.c_str(),
-                   static_cast<long long>(
-                       std::chrono::duration_cast<std::chrono::seconds>(Clock::now() - since).count()),
-                   s ? s->attention.c_str() : "no CTRL_STATUS");
+      std::fprintf(
+          stderr, "train: %s still in FAULT after %lld s, waiting for a person: %s\n", r.id.c_str(),
+          static_cast<long long>(
+              std::chrono::duration_cast<std::chrono::seconds>(Clock::now() - since).count()),
+          s ? s->attention.c_str() : "no CTRL_STATUS");
     }
     const auto until = Clock::now() + chunk;
     try {

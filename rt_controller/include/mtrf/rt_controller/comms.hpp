@@ -75,6 +75,7 @@ class Comms {
   void on_mocap(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
   void publish_event(const safety::Event& e, int64_t utime);
   std::string attention() const;
+  std::string reset_blocked() const;
   FaultRecord fault_record_;  // the newest FAULT's cycle record, written to stderr
   template <class Msg>
   void publish(const std::string& channel, Msg& m);

@@ -134,6 +134,16 @@ struct BusSnapshot {
   uint64_t errors = 0;  // error frames + queue full + decode errors + TX refusals
 };
 
+// In FAULT: what a reset_fault sent now would be refused for (docs/safety.md "Leaving FAULT").
+enum class ResetBlock : uint8_t {
+  None,              // it would be accepted (or the controller is not in FAULT)
+  NotHeard,          // start-up has not heard from every joint yet
+  CausePresent,      // a fault was raised this cycle (its code and joint)
+  OutsideLimits,     // a joint outside its hard position, velocity or temperature limit
+  NoReply,           // a joint's reply is missing this cycle
+  MovingOutsideBox,  // the EE outside the box and a joint faster than the recovery start
+};
+
 // RT -> comms: the controller's state after a cycle.
 struct StateSnapshot {
   int64_t cycle = 0;
@@ -150,6 +160,9 @@ struct StateSnapshot {
   bool motors_enabled = false;   // start-up is over: every motor enabled and replying clean
   int64_t commands_refused = 0;
   int64_t last_command_result = 0;  // safety::CommandResult of the newest command
+  ResetBlock reset_block = ResetBlock::None;
+  int reset_block_joint = -1;                                    // the joint it names, -1: none
+  safety::FaultCode reset_block_code = safety::FaultCode::None;  // CausePresent: the cause
   JointArray<double> q_rad{}, qd_rad_s{}, tau_Nm{}, temperature_C{};
   JointArray<double> q_setpoint_rad{}, tau_command_Nm{};
   JointArray<uint8_t> motor_faults{};
@@ -199,7 +212,12 @@ class Controller {
   void record_cycle_rt(int64_t lateness_ns, uint64_t tx_frames, uint64_t rx_frames);
   void begin_enabling_rt();
   void update_model_rt();
-  safety::ResetCheck reset_check_rt() const;
+  struct ResetVerdict {
+    safety::ResetCheck check = safety::ResetCheck::Outside;
+    ResetBlock block = ResetBlock::None;
+    int joint = -1;
+  };
+  ResetVerdict reset_check_rt() const;
   void step_recovery_rt(LimiterResult r);
   void set_limiter_scale_rt(double scale);
   void apply_commands_rt(int64_t now_ns);
@@ -267,8 +285,9 @@ class Controller {
   bool fault_damping_ = false;
   uint8_t fault_motor_bits_ = 0;  // the motor bits of this FAULT's motor_fault events, or-ed
   int64_t fault_cycles_ = 0;      // cycles in FAULT (the latch-clearing cadence)
-  // A fault other than a motor's (latched in the drive) was raised this cycle: a present cause.
-  bool cause_present_ = false;
+  // A fault other than a motor's (latched in the drive) raised this cycle: a present cause.
+  safety::FaultCode present_cause_ = safety::FaultCode::None;
+  int present_cause_joint_ = -1;
   TargetSet incoming_;
   CommandRequest request_;
   StateSnapshot state_;

@@ -1,7 +1,7 @@
 #pragma once
-// Per-joint limits applied in the RT thread (docs/design.md §6): soft position limits clamp targets,
-// hard limits on measured position, velocity and temperature fault, implausible encoder jumps
-// fault, commanded torque and torque rate are clamped before the wire. Each condition is
+// Per-joint limits applied in the RT thread (docs/design.md §6): soft position limits clamp
+// targets, hard limits on measured position, velocity and temperature fault, implausible encoder
+// jumps fault, commanded torque and torque rate are clamped before the wire. Each condition is
 // reported once when it starts and once when it clears. Sizes are fixed at construction; every
 // *_rt function is allocation-free.
 
@@ -61,8 +61,9 @@ class HardLimitMonitor {
   bool check_rt(const double* q_rad, const double* qd_rad_s, const double* temperature_C,
                 Event& fault, const bool* fresh = nullptr);
   // Position, velocity and temperature only, without touching the spike history: "is the robot
-  // inside its limits now?" (reset_fault's precondition).
-  bool inside_rt(const double* q_rad, const double* qd_rad_s, const double* temperature_C) const;
+  // inside its limits now?" (reset_fault's precondition). The first joint outside them, or -1.
+  int first_outside_rt(const double* q_rad, const double* qd_rad_s,
+                       const double* temperature_C) const;
   // Forget the previous position (after a reset or a bus outage) so no spike is reported.
   void reset_history_rt() { std::fill(have_previous_.begin(), have_previous_.end(), uint8_t{0}); }
 
@@ -70,7 +71,7 @@ class HardLimitMonitor {
   std::vector<JointLimits> limits_;
   LimitRules rules_;
   double dt_s_;
-  std::vector<double> q_previous_;     // per joint: its previous fresh position ...
+  std::vector<double> q_previous_;      // per joint: its previous fresh position ...
   std::vector<int> cycles_since_;       // ... this many cycles ago
   std::vector<uint8_t> have_previous_;  // ... when there is one
 };
