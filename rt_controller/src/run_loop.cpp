@@ -152,10 +152,15 @@ LoopResult run_lockstep(const robot::Description& d, Controller& controller, Com
     if (options.step_plant) options.step_plant();
     // The sim answers this cycle's commands; its replies are the next cycle's input. It flushes
     // its buses in order: waiting on the last one first, the others are ready when it is, so a
-    // cycle costs one wake-up, not one per bus.
+    // cycle costs one wake-up, not one per bus. The sim is the clock: a sim that is late (a
+    // loaded machine descheduling it) is waited for, up to reply_timeout_ms for all buses
+    // together, so load slows a lockstep run down without changing it.
+    const auto replies_due =
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(options.reply_timeout_ms);
     for (std::size_t b = bus.bus_count(); b-- > 0;) {
-      const hw::WaitResult w =
-          bus.bus(b).wait_rt(std::chrono::milliseconds(options.reply_timeout_ms));
+      const auto left = std::max(replies_due - std::chrono::steady_clock::now(),
+                                 std::chrono::steady_clock::duration::zero());
+      const hw::WaitResult w = bus.bus(b).wait_rt(left);
       if (w == hw::WaitResult::kPeerLost) ++lost_peer_waits;
     }
     const auto t1 = std::chrono::steady_clock::now();

@@ -170,6 +170,25 @@ TEST_F(SimFaults, WhileABusIsSilentCtrlStatusSaysWhyAResetWouldBeRefused) {
   EXPECT_EQ(host->status->reset_blocked, "");
 }
 
+// Fault: sim_bridge stopped (SIGSTOP) for 1.5 s of wall time, three times, with the controller
+// in IDLE (lockstep). Expected: the controller waits for its replies, as the sim is its clock: no
+// FAULT, still IDLE, not one control cycle run during a stall, and the cycles go on after it; a
+// loaded machine slows a lockstep run down but does not change it.
+TEST_F(SimFaults, ALockstepSimThatStallsIsWaitedForNotFaultedOn) {
+  for (int stall = 0; stall < 3; ++stall) {
+    ASSERT_TRUE(run_cycles(200));
+    sim->signal(SIGSTOP);
+    host->spin(50ms);  // the status of the cycle the sim stopped in
+    const int64_t stopped_at = host->status->cycles;
+    host->spin(1450ms);
+    EXPECT_LE(host->status->cycles, stopped_at + 10) << "cycles ran without the sim";
+    sim->signal(SIGCONT);
+    ASSERT_TRUE(run_cycles(200)) << "the cycles did not go on after the stall";
+    EXPECT_EQ(host->status->mode, C::MODE_IDLE) << "stall " << stall;
+    EXPECT_EQ(host->status->fault_bits, 0) << "stall " << stall << ": " << ctrl->log();
+  }
+}
+
 TEST_F(SimFaults, EncoderSpikeFaultsAndResetsAfterTheEncoderIsBack) {
   const int64_t cycles = cycles_to_fault(S::FAULT_ENCODER_SPIKE, "arm_j3", 0.3, 0);
   ASSERT_GE(cycles, 0) << ctrl->log();

@@ -26,9 +26,13 @@
 namespace mtrf::rt {
 
 struct LoopOptions {
-  RtSetup rt;                    // realtime only
-  bool require_rt = false;       // realtime: refuse to run when the RT set-up fails
-  int reply_timeout_ms = 100;    // lockstep: wait per cycle for the sim's replies
+  RtSetup rt;               // realtime only
+  bool require_rt = false;  // realtime: refuse to run when the RT set-up fails
+  // Lockstep: the longest wait per cycle for the sim's replies (all buses), wall time. Beyond
+  // it the cycle runs without them (a missing reply; five in a row fault): a sim stopped for
+  // good but alive faults the controller within seconds, while no stall of a loaded machine
+  // (seconds at most) counts.
+  int reply_timeout_ms = 2000;
   int action_timeout_ms = 1000;  // lockstep: wait per policy step for the host's action
   int64_t max_cycles = -1;       // stop after this many cycles (-1: until stopped)
   // Lockstep with the simulated plant in this thread (sim_robot/): run after each cycle's
