@@ -359,7 +359,8 @@ void Controller::choose_limiter_target_rt() {
     }
     if (mode == safety::Mode::Fault) {
       fault_cycles_ = 0;
-      // A controlled stop: brake to the stopping point like HOLD (unused while FAULT damps).
+      // A controlled stop: brake to the stopping point like HOLD (a damped joint follows its
+      // measurement instead: hold_in_fault_rt).
       brake_to_stop_rt(mode);
     }
     last_mode_ = mode;

@@ -1,7 +1,8 @@
 // The arm's holding brakes in the simulator (docs/robot_description.md `holding_brake_Nm`,
-// docs/safety.md "E-stop"): a drive that has lost power (UNDER_VOLTAGE, what the e-stop chain does
-// to every drive) leaves its joint braked where it is, on the hand-arm robot in the basketball
-// scene, under gravity; the same arm with its drives merely disabled (no brake engaged) falls.
+// docs/safety.md "Stop categories"): a drive that has lost power (UNDER_VOLTAGE, what the e-stop
+// chain does to every drive) or shut down on a driver fault leaves its joint braked where it is,
+// on the hand-arm robot in the basketball scene, under gravity; the same arm with its drives
+// merely disabled, or timed out on a command gap (no brake engaged), falls.
 
 #include <cmath>
 #include <memory>
@@ -81,8 +82,18 @@ TEST_F(HoldingBrake, ADriveWithoutPowerHoldsItsArmJointWhereItIs) {
   EXPECT_LT(arm_move_rad(), kBrakedDrift_rad);
 }
 
+TEST_F(HoldingBrake, ADriveShutDownByADriverFaultHoldsItsArmJointWhereItIs) {
+  for (int j : d.arm_joints()) firmware->inject_fault_bits(j, hw::protocol::fault::kDriverFault);
+  EXPECT_LT(arm_move_rad(), kBrakedDrift_rad);
+}
+
 TEST_F(HoldingBrake, ADisabledDriveWithPowerLeavesItsJointLimpAndTheArmFalls) {
-  EXPECT_GT(arm_move_rad(), kLimpFall_rad) << "the brake engages on a power cut only";
+  EXPECT_GT(arm_move_rad(), kLimpFall_rad) << "the brake engages on a drive's own fault only";
+}
+
+TEST_F(HoldingBrake, ACommandTimeoutLeavesItsJointLimpAndTheArmFalls) {
+  for (int j : d.arm_joints()) firmware->inject_fault_bits(j, hw::protocol::fault::kCommandTimeout);
+  EXPECT_GT(arm_move_rad(), kLimpFall_rad) << "the controller clears a timeout; no brake";
 }
 
 }  // namespace

@@ -27,7 +27,9 @@ struct MotorModel {
   double heating_C_per_Nm2 = 2.0;  // steady-state rise per N·m² of held torque
   double thermal_time_constant_s = 60.0;
   // Spring-applied holding brake (robot description holding_brake_Nm; 0 = none): engaged while
-  // the drive has lost power (UNDER_VOLTAGE latched), released once the drive is cleared.
+  // the drive has shut its output stage down for a fault of its own (kBrakingFaults: power lost,
+  // a driver, encoder or over-temperature fault), released once the drive is cleared. A drive
+  // that is merely disabled or timed out on a command gap leaves the joint free.
   double holding_brake_Nm = 0.0;
 
   // A motor sized for its joint: holding the full torque settles 40 °C above ambient, so a joint
@@ -78,13 +80,15 @@ class VirtualFirmware {
   bool enabled(int joint) const { return enabled_[static_cast<std::size_t>(joint)] != 0; }
   uint8_t fault_bits(int joint) const { return faults_[static_cast<std::size_t>(joint)]; }
   double temperature_C(int joint) const { return temperature_[static_cast<std::size_t>(joint)]; }
-  // The static torque the joint's holding brake applies now [N·m]: its rating while the drive has
-  // no power, else 0 (the brake is released).
+  // The drive faults that engage the brake.
+  static constexpr uint8_t kBrakingFaults =
+      hw::protocol::fault::kUnderVoltage | hw::protocol::fault::kDriverFault |
+      hw::protocol::fault::kEncoderFault | hw::protocol::fault::kOverTemperature;
+  // The static torque the joint's holding brake applies now [N·m]: its rating while the drive is
+  // shut down by a fault (kBrakingFaults), else 0 (the brake is released).
   double brake_Nm(int joint) const {
     const auto j = static_cast<std::size_t>(joint);
-    return (faults_[j] & hw::protocol::fault::kUnderVoltage) != 0
-               ? config_.motors[j].holding_brake_Nm
-               : 0.0;
+    return (faults_[j] & kBrakingFaults) != 0 ? config_.motors[j].holding_brake_Nm : 0.0;
   }
   // The motor watchdog's time stamps (sim time, s), for sim_bridge's log: when the joint's last
   // valid command arrived (receive_rt's now_s), and when it latched COMMAND_TIMEOUT (torques_rt's
