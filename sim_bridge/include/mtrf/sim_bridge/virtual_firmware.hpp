@@ -80,10 +80,9 @@ class VirtualFirmware {
   bool enabled(int joint) const { return enabled_[static_cast<std::size_t>(joint)] != 0; }
   uint8_t fault_bits(int joint) const { return faults_[static_cast<std::size_t>(joint)]; }
   double temperature_C(int joint) const { return temperature_[static_cast<std::size_t>(joint)]; }
-  // The drive faults that engage the brake.
-  static constexpr uint8_t kBrakingFaults =
-      hw::protocol::fault::kUnderVoltage | hw::protocol::fault::kDriverFault |
-      hw::protocol::fault::kEncoderFault | hw::protocol::fault::kOverTemperature;
+  // The drive faults that engage the brake: every latched fault but a command gap's.
+  static constexpr uint8_t kBrakingFaults = static_cast<uint8_t>(
+      hw::protocol::fault::kLatchedMask & ~hw::protocol::fault::kCommandTimeout);
   // The static torque the joint's holding brake applies now [N·m]: its rating while the drive is
   // shut down by a fault (kBrakingFaults), else 0 (the brake is released).
   double brake_Nm(int joint) const {
