@@ -94,7 +94,9 @@ Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gra
       action_target_(n_, 0.0),
       tau_g_(n_, 0.0),
       tau_(n_, 0.0),
-      motor_faults_(n_, 0) {
+      motor_faults_(n_, 0),
+      limit_faults_(n_),
+      damped_(new bool[n_]()) {
   if (config_.has_workspace) {
     const double lo[3] = {config_.workspace_min_m[0], config_.workspace_min_m[1],
                           config_.workspace_min_m[2]};
@@ -156,7 +158,10 @@ void Controller::read_and_check_rt(int64_t /*now_ns*/, int64_t lateness_ns) {
   // The measurement checks, in start-up too once every joint has answered (before that, a joint
   // not heard from has no reading to check, and no motor is enabled yet).
   if (startup_ != Startup::Listening) {
-    if (!hard_.check_rt(q_.data(), qd_.data(), temperature_.data(), e, replied_.get())) fault_rt(e);
+    // Every joint outside its limits is a cause of its own: each damp cause damps its joint.
+    const std::size_t outside =
+        hard_.check_rt(q_.data(), qd_.data(), temperature_.data(), limit_faults_, replied_.get());
+    for (std::size_t i = 0; i < outside; ++i) fault_rt(limit_faults_[i]);
     for (std::size_t b = 0; b < bus_->bus_count(); ++b) {
       if (bus_->bus(b).state_rt() == hw::BusState::kBusOff) {
         e = safety::Event{};
@@ -291,6 +296,7 @@ void Controller::apply_commands_rt(int64_t now_ns) {
     }
     if (request_.verb == safety::Verb::ResetFault && before == safety::Mode::Fault) {
       fault_damping_ = false;
+      std::fill(damped_.get(), damped_.get() + n_, false);
       fault_motor_bits_ = 0;
       // Every motor applying commands (the hold kept them, or cleared their latches): go on
       // from the measured state without a gap in torque. Otherwise motors may have latched
@@ -357,12 +363,13 @@ void Controller::choose_limiter_target_rt() {
     }
     if (mode == safety::Mode::Fault) {
       fault_cycles_ = 0;
-      // A controlled stop: brake to the stopping point like HOLD (unused while FAULT damps).
+      // A controlled stop: brake to the stopping point like HOLD (a damped joint follows its
+      // measurement instead: hold_in_fault_rt).
       brake_to_stop_rt(mode);
     }
     last_mode_ = mode;
   }
-  if (startup_ != Startup::Running || (mode == safety::Mode::Fault && fault_damping_)) return;
+  if (startup_ != Startup::Running) return;
   if (mode == safety::Mode::Fault) hold_in_fault_rt();
   if (stopping_ && !stop_braking_) {
     // The controlled stop: brake from wherever the setpoint is, as HOLD does.
@@ -456,14 +463,13 @@ void Controller::compute_torques_rt() {
     // held where it was then, with gravity feed-forward, while the others are enabled and after
     // a start-up that failed on them (damped only while a FAULT damps): an arm joint does not
     // sag under its own weight meanwhile. (Listening: no joint is clean yet.)
-    const bool damp = mode == safety::Mode::Fault && fault_damping_;
     for (std::size_t j = 0; j < n_; ++j) {
       const JointConfig& jc = config_.joints[j];
       const bool held = clean_after_ack_[j];
-      tau_[j] = !held  ? 0.0
-                : damp ? -jc.kd_Nm_s_per_rad * qd_[j]
-                       : jc.kp_Nm_per_rad * (startup_hold_rad_[j] - q_[j]) -
-                             jc.kd_Nm_s_per_rad * qd_[j] + (jc.arm ? tau_g_[j] : 0.0);
+      tau_[j] = !held          ? 0.0
+                : damped_rt(j) ? -jc.kd_Nm_s_per_rad * qd_[j]
+                               : jc.kp_Nm_per_rad * (startup_hold_rad_[j] - q_[j]) -
+                                     jc.kd_Nm_s_per_rad * qd_[j] + (jc.arm ? tau_g_[j] : 0.0);
     }
     torque_.clamp_rt(tau_.data(), mode, events_);
     for (std::size_t j = 0; j < n_; ++j) {
@@ -474,29 +480,25 @@ void Controller::compute_torques_rt() {
     torque_.reset_rt(tau_.data());  // the rate limit goes on from what was sent
     return;
   }
-  if (mode == safety::Mode::Fault && fault_damping_) {
-    // Damping only; the setpoint follows the measured state so a reset starts where the robot is.
-    for (std::size_t j = 0; j < n_; ++j) tau_[j] = -config_.joints[j].kd_Nm_s_per_rad * qd_[j];
-    reseed_from_measured_rt();
-  } else {
-    // RECOVERING is the way back into the box: its own deadline replaces the box check; a
-    // FAULT's hold does not fault again on it.
-    if (workspace_ && ee_valid_ && mode != safety::Mode::Recovering &&
-        mode != safety::Mode::Fault &&
-        !workspace_->contains_rt(ee_m_, config_.workspace_fault_margin_m)) {
-      safety::Event e;
-      e.code = safety::FaultCode::Workspace;
-      e.measured = workspace_->outside_by_rt(ee_m_);
-      e.limit = config_.workspace_fault_margin_m;
-      fault_rt(e);  // takes effect from the next cycle's torques (this one still holds the pose)
-    }
-    const double scale = mode == safety::Mode::SafeIdle ? config_.safe_idle_gain_scale : 1.0;
-    for (std::size_t j = 0; j < n_; ++j) {
-      const JointConfig& jc = config_.joints[j];
-      tau_[j] = scale * jc.kp_Nm_per_rad * (lim_out_.new_position[j] - q_[j]) +
-                scale * jc.kd_Nm_s_per_rad * (lim_out_.new_velocity[j] - qd_[j]) +
-                (jc.arm ? tau_g_[j] : 0.0);
-    }
+  // RECOVERING is the way back into the box: its own deadline replaces the box check; a
+  // FAULT's hold does not fault again on it.
+  if (workspace_ && ee_valid_ && mode != safety::Mode::Recovering && mode != safety::Mode::Fault &&
+      !workspace_->contains_rt(ee_m_, config_.workspace_fault_margin_m)) {
+    safety::Event e;
+    e.code = safety::FaultCode::Workspace;
+    e.measured = workspace_->outside_by_rt(ee_m_);
+    e.limit = config_.workspace_fault_margin_m;
+    fault_rt(e);  // takes effect from the next cycle's torques (this one still holds the pose)
+  }
+  const double scale = mode == safety::Mode::SafeIdle ? config_.safe_idle_gain_scale : 1.0;
+  for (std::size_t j = 0; j < n_; ++j) {
+    const JointConfig& jc = config_.joints[j];
+    // A damped joint: damping only, its setpoint following the measured q (hold_in_fault_rt)
+    // so that a reset starts where it is.
+    tau_[j] = damped_rt(j) ? -jc.kd_Nm_s_per_rad * qd_[j]
+                           : scale * jc.kp_Nm_per_rad * (lim_out_.new_position[j] - q_[j]) +
+                                 scale * jc.kd_Nm_s_per_rad * (lim_out_.new_velocity[j] - qd_[j]) +
+                                 (jc.arm ? tau_g_[j] : 0.0);
   }
   torque_.clamp_rt(tau_.data(), mode, events_);
   for (std::size_t j = 0; j < n_; ++j) {
@@ -518,9 +520,7 @@ bool Controller::stopped_rt() const noexcept {
   for (std::size_t j = 0; j < n_; ++j) {
     if (!(std::abs(qd_[j]) <= config_.homed_tolerance_rad_s)) return false;
     // The setpoint at rest too, unless FAULT damps (the setpoint follows the measurement).
-    if (!(modes_.mode() == safety::Mode::Fault && fault_damping_) &&
-        lim_out_.new_velocity[j] != 0.0)
-      return false;
+    if (!damped_rt(j) && lim_out_.new_velocity[j] != 0.0) return false;
   }
   return true;
 }

@@ -17,7 +17,7 @@ void Controller::fault_rt(const safety::Event& e) {
     // ENABLE clears them (which fails, and faults again, while the cause persists): they are
     // no present cause for the reset check.
     const auto bits = static_cast<uint8_t>(e.measured);
-    if ((bits & kBadMotorBits & ~kRecoverableMotorBits) != 0) fault_damping_ = true;
+    if (motor_needs_person(bits)) damp_in_fault_rt(e);
     // The host's fault policy judges a motor_fault by its bits: a bit that joins a FAULT
     // already latched for a motor is reported as well.
     const bool latched = modes_.mode() == safety::Mode::Fault &&
@@ -33,17 +33,42 @@ void Controller::fault_rt(const safety::Event& e) {
   } else {
     present_cause_ = e.code;
     present_cause_joint_ = e.joint;
-    if (safety::stop_kind(e.code) == safety::StopKind::Damp) fault_damping_ = true;
+    if (safety::stop_kind(e.code) == safety::StopKind::Damp) damp_in_fault_rt(e);
   }
   modes_.fault_rt(e, events_);
 }
 
+void Controller::damp_in_fault_rt(const safety::Event& e) {
+  // Damped: the joints whose measurement or drive the cause makes untrusted (the spiked or hot
+  // joint, the faulted motor, every joint of a bus that is off); the others keep holding with
+  // gravity feed-forward (a finger left to damping alone sinks onto its stop, past its range).
+  // A cause that names no joint damps them all.
+  fault_damping_ = true;
+  if (e.code == safety::FaultCode::BusOff && e.measured >= 0 &&
+      static_cast<std::size_t>(e.measured) < bus_->bus_count()) {
+    for (uint16_t j : bus_->layout().buses[static_cast<std::size_t>(e.measured)].joints)
+      damped_[j] = true;
+  } else if (e.joint >= 0 && static_cast<std::size_t>(e.joint) < n_) {
+    damped_[static_cast<std::size_t>(e.joint)] = true;
+  } else {
+    std::fill(damped_.get(), damped_.get() + n_, true);
+  }
+}
+
+bool Controller::damped_rt(std::size_t j) const {
+  // A motor that reports a bit a person must clear (an e-stop's UNDER_VOLTAGE on every drive)
+  // is damped whether or not its own motor_fault event was raised yet.
+  return modes_.mode() == safety::Mode::Fault &&
+         (damped_[j] || motor_needs_person(motor_faults_[j]));
+}
+
 void Controller::hold_in_fault_rt() {
-  // A joint whose motor does not apply commands (latched, off) may move; its setpoint follows
-  // it, so that once the motor is back it holds where it is instead of jumping to where it was.
+  // A joint whose motor does not apply commands (latched, off) may move, and a damped joint is
+  // not held; its setpoint follows it, so that once the motor is back (or the reset comes) it
+  // holds where it is instead of jumping to where it was.
   bool replan = false;
   for (std::size_t j = 0; j < n_; ++j) {
-    if ((motor_faults_[j] & kBadMotorBits) != 0) {
+    if ((motor_faults_[j] & kBadMotorBits) != 0 || damped_[j]) {
       follow_measured_rt(j);
       replan = true;
     }

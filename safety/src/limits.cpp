@@ -88,36 +88,38 @@ HardLimitMonitor::HardLimitMonitor(std::vector<JointLimits> limits, LimitRules r
   if (!(dt_s > 0)) throw std::invalid_argument("HardLimitMonitor: dt_s must be > 0");
 }
 
-bool HardLimitMonitor::check_rt(const double* q_rad, const double* qd_rad_s,
-                                const double* temperature_C, Event& fault, const bool* fresh) {
-  bool ok = true;
+std::size_t HardLimitMonitor::check_rt(const double* q_rad, const double* qd_rad_s,
+                                       const double* temperature_C, std::span<Event> faults,
+                                       const bool* fresh) {
+  std::size_t count = 0;
   for (std::size_t j = 0; j < limits_.size(); ++j) ++cycles_since_[j];
-  for (std::size_t j = 0; j < limits_.size() && ok; ++j) {
+  for (std::size_t j = 0; j < limits_.size() && count < faults.size(); ++j) {
     const JointLimits& l = limits_[j];
     const double q = q_rad[j];
+    Event& fault = faults[count];
+    bool outside = true;
     // Written so that NaN fails every check.
     if (!(q >= l.position_min_rad && q <= l.position_max_rad)) {
       fault = joint_event(FaultCode::PositionHardLimit, j, q,
                           q < l.position_min_rad ? l.position_min_rad : l.position_max_rad,
                           Reaction::Fault, Mode::Fault, true);
-      ok = false;
     } else if (const double v_max = l.velocity_rad_s * rules_.velocity_fault_factor;
                !(std::abs(qd_rad_s[j]) <= v_max)) {
       fault = joint_event(FaultCode::VelocityLimit, j, qd_rad_s[j], v_max, Reaction::Fault,
                           Mode::Fault, true);
-      ok = false;
     } else if (!(temperature_C[j] <= l.temperature_max_C)) {
       fault = joint_event(FaultCode::Temperature, j, temperature_C[j], l.temperature_max_C,
                           Reaction::Fault, Mode::Fault, true);
-      ok = false;
     } else if (const double step_max =
                    l.velocity_rad_s * dt_s_ * rules_.encoder_spike_factor * cycles_since_[j];
                (fresh == nullptr || fresh[j]) && have_previous_[j] != 0 &&
                !(std::abs(q - q_previous_[j]) <= step_max)) {
       fault = joint_event(FaultCode::EncoderSpike, j, q - q_previous_[j], step_max, Reaction::Fault,
                           Mode::Fault, true);
-      ok = false;
+    } else {
+      outside = false;
     }
+    if (outside) ++count;
   }
   for (std::size_t j = 0; j < limits_.size(); ++j) {
     if (fresh != nullptr && !fresh[j]) continue;
@@ -125,7 +127,7 @@ bool HardLimitMonitor::check_rt(const double* q_rad, const double* qd_rad_s,
     cycles_since_[j] = 0;
     have_previous_[j] = 1;
   }
-  return ok;
+  return count;
 }
 
 int HardLimitMonitor::first_outside_rt(const double* q_rad, const double* qd_rad_s,

@@ -464,21 +464,36 @@ TEST_F(RunningController, EstopFaultsAtOnceAndBrakesToAHold) {
   EXPECT_EQ(rig.mode(), Mode::Fault);
 }
 
-// Fault: an encoder offset (a measurement that cannot be trusted). Expected: FAULT with damping
-// only (-kd qd, reached at the torque-rate limit within 0.3 s), never a hold on that
-// measurement.
-TEST_F(RunningController, AnEncoderSpikeFaultDampsOnly) {
-  rig.firmware->set_encoder_offset(20, 0.3);
+// Fault: an encoder offset on joint 20 (a measurement that cannot be trusted). Expected: FAULT;
+// that joint is damped only (-kd qd, reached at the torque-rate limit within 0.3 s, its setpoint
+// following the measurement), never held on that measurement; every other joint holds: over
+// the next second its setpoint stands still and it stays within 5 mrad of it.
+TEST_F(RunningController, AnEncoderSpikeDampsItsJointAndTheOthersHold) {
+  constexpr std::size_t kSpiked = 20;
+  rig.firmware->set_encoder_offset(static_cast<int>(kSpiked), 0.3);
   rig.cycle();
   rig.cycle();
   ASSERT_EQ(rig.mode(), Mode::Fault);
   rig.run_for(0.3);
   const auto s = rig.state();
-  for (std::size_t j = 0; j < rig.n; ++j) {
-    const double damping = -rig.config.joints[j].kd_Nm_s_per_rad * s.qd_rad_s[j];
-    EXPECT_NEAR(s.tau_command_Nm[j], damping, 1e-6) << rig.description.joints[j].name;
-    EXPECT_NEAR(s.q_setpoint_rad[j], s.q_rad[j], 1e-12) << "the setpoint follows the measurement";
+  const double damping = -rig.config.joints[kSpiked].kd_Nm_s_per_rad * s.qd_rad_s[kSpiked];
+  EXPECT_NEAR(s.tau_command_Nm[kSpiked], damping, 1e-6);
+  EXPECT_NEAR(s.q_setpoint_rad[kSpiked], s.q_rad[kSpiked], 1e-12)
+      << "the setpoint follows the measurement";
+  double worst_setpoint_move = 0, worst_error = 0;
+  for (int i = 0; i < 1000; ++i) {
+    rig.cycle();
+    const auto now = rig.state();
+    for (std::size_t j = 0; j < rig.n; ++j) {
+      if (j == kSpiked) continue;
+      worst_setpoint_move =
+          std::max(worst_setpoint_move, std::abs(now.q_setpoint_rad[j] - s.q_setpoint_rad[j]));
+      worst_error = std::max(worst_error, std::abs(now.q_rad[j] - now.q_setpoint_rad[j]));
+    }
   }
+  EXPECT_EQ(rig.mode(), Mode::Fault);
+  EXPECT_LE(worst_setpoint_move, 1e-9) << "the others hold where they stopped";
+  EXPECT_LE(worst_error, 0.005);
 }
 
 // The controlled stop before the process ends (SIGTERM, shutdown; docs/safety.md "Stopping the

@@ -60,33 +60,33 @@ TEST(HardLimitMonitor, FaultsOnPositionVelocityTemperatureAndNaN) {
   HardLimitMonitor hard({arm_like()}, LimitRules{}, kDt);
   Event fault;
   double q = 0.0, qd = 0.0, temp = 40.0;
-  EXPECT_TRUE(hard.check_rt(&q, &qd, &temp, fault));
+  EXPECT_EQ(hard.check_rt(&q, &qd, &temp, {&fault, 1}), 0U);
 
   q = 2.0001;
-  EXPECT_FALSE(hard.check_rt(&q, &qd, &temp, fault));
+  EXPECT_EQ(hard.check_rt(&q, &qd, &temp, {&fault, 1}), 1U);
   EXPECT_EQ(fault.code, FaultCode::PositionHardLimit);
   EXPECT_DOUBLE_EQ(fault.limit, 2.0);
 
   hard.reset_history_rt();
   q = 0.0;
   qd = -3.01;  // 1.5 x 2 rad/s
-  EXPECT_FALSE(hard.check_rt(&q, &qd, &temp, fault));
+  EXPECT_EQ(hard.check_rt(&q, &qd, &temp, {&fault, 1}), 1U);
   EXPECT_EQ(fault.code, FaultCode::VelocityLimit);
   EXPECT_DOUBLE_EQ(fault.limit, 3.0);
 
   qd = 0.0;
   temp = 80.5;
-  EXPECT_FALSE(hard.check_rt(&q, &qd, &temp, fault));
+  EXPECT_EQ(hard.check_rt(&q, &qd, &temp, {&fault, 1}), 1U);
   EXPECT_EQ(fault.code, FaultCode::Temperature);
 
   temp = 40.0;
   q = kNaN;
-  EXPECT_FALSE(hard.check_rt(&q, &qd, &temp, fault));
+  EXPECT_EQ(hard.check_rt(&q, &qd, &temp, {&fault, 1}), 1U);
   EXPECT_EQ(fault.code, FaultCode::PositionHardLimit);
   hard.reset_history_rt();
   q = 0.0;
   qd = kNaN;
-  EXPECT_FALSE(hard.check_rt(&q, &qd, &temp, fault));
+  EXPECT_EQ(hard.check_rt(&q, &qd, &temp, {&fault, 1}), 1U);
   EXPECT_EQ(fault.code, FaultCode::VelocityLimit);
 }
 
@@ -98,13 +98,37 @@ TEST(HardLimitMonitor, FaultsOnAnEncoderSpikeButNotOnFastMotion) {
   for (int k = 0; k < 1000; ++k) {
     q = -1.0 + 2.0 * kDt * k;
     qd = 2.0;
-    ASSERT_TRUE(hard.check_rt(&q, &qd, &temp, fault)) << k;
+    ASSERT_EQ(hard.check_rt(&q, &qd, &temp, {&fault, 1}), 0U) << k;
   }
   q += 0.05;  // 25x the per-cycle travel at full speed
-  EXPECT_FALSE(hard.check_rt(&q, &qd, &temp, fault));
+  EXPECT_EQ(hard.check_rt(&q, &qd, &temp, {&fault, 1}), 1U);
   EXPECT_EQ(fault.code, FaultCode::EncoderSpike);
   EXPECT_NEAR(fault.measured, 0.05, 1e-9);
   EXPECT_NEAR(fault.limit, 2.0 * kDt * 10.0, 1e-12);
+}
+
+// Three joints; in one cycle joint 0 and joint 2 jump (a teleport, or one corrupted frame per
+// joint) and joint 1 moves within its step. Both jumps are reported, each with its own joint.
+TEST(HardLimitMonitor, NamesEveryJointOutsideItsLimitsInOneCycle) {
+  HardLimitMonitor hard({arm_like(), arm_like(), arm_like()}, LimitRules{}, kDt);
+  Event faults[3];
+  double q[3] = {0.0, 0.0, 0.0}, qd[3] = {0.0, 0.0, 0.0}, temp[3] = {40.0, 40.0, 40.0};
+  ASSERT_EQ(hard.check_rt(q, qd, temp, faults), 0U);
+  q[0] = 0.3;
+  q[1] = 0.001;
+  q[2] = -0.2;
+  ASSERT_EQ(hard.check_rt(q, qd, temp, faults), 2U);
+  EXPECT_EQ(faults[0].code, FaultCode::EncoderSpike);
+  EXPECT_EQ(faults[0].joint, 0);
+  EXPECT_NEAR(faults[0].measured, 0.3, 1e-12);
+  EXPECT_EQ(faults[1].code, FaultCode::EncoderSpike);
+  EXPECT_EQ(faults[1].joint, 2);
+  EXPECT_NEAR(faults[1].measured, -0.2, 1e-12);
+  // Room for one: the first is written, none past the end.
+  q[0] = 0.6;
+  q[2] = -0.4;
+  EXPECT_EQ(hard.check_rt(q, qd, temp, {faults, 1}), 1U);
+  EXPECT_EQ(faults[0].joint, 0);
 }
 
 TEST(TorqueLimiter, NeverExceedsTorqueOrTorqueRateOnRandomCommands) {

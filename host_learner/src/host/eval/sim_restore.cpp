@@ -25,7 +25,9 @@ int8_t mode_of(const RobotEnv& env) {
 
 void SimRestore::restore_to_idle(const sim_command_t& state) {
   RobotEnv& env = *env_;
-  // 1. Freeze physics, then FAULT (damping; the setpoint follows the measured state).
+  // 1. Freeze physics, then FAULT (the estop's hold). The teleport below makes every joint it
+  // moves far fault on an encoder spike, which damps that joint; the reset re-seeds every
+  // setpoint from the measured (restored) state, so nothing depends on how FAULT held.
   env.send_sim_command(msg::make_sim_command(sim_command_t::VERB_PAUSE));
   env.send_command(command_t::VERB_ESTOP);
   const int8_t mode = mode_of(env);

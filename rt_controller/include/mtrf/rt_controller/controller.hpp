@@ -229,6 +229,8 @@ class Controller {
   void follow_measured_rt(std::size_t j);
   void fault_rt(const safety::Event& e);
   void hold_in_fault_rt();
+  void damp_in_fault_rt(const safety::Event& e);
+  bool damped_rt(std::size_t j) const;
   void clear_motor_latches_rt();
   void flush_events_rt();
 
@@ -274,14 +276,17 @@ class Controller {
   std::vector<double> action_target_;  // the newest accepted action's targets (soft-clamped)
   std::vector<double> tau_g_, tau_;
   std::vector<uint8_t> motor_faults_;
-  double ee_m_[3] = {0, 0, 0};  // measured EE (world), valid when ee_valid_
+  std::vector<safety::Event> limit_faults_;  // this cycle's hard-limit violations, one per joint
+  double ee_m_[3] = {0, 0, 0};               // measured EE (world), valid when ee_valid_
   bool ee_valid_ = false;
   int64_t recovery_cycles_ = 0;  // cycles of RECOVERING with the motors enabled
   int64_t homing_cycles_ = 0;    // cycles of INIT's move home with the motors enabled
   bool has_arm_joints_ = false;  // RECOVERING homes the arm; without one, every joint
   bool stopping_ = false;        // begin_stop_rt() was called
   bool stop_braking_ = false;    // ... and hold_target_ is its stopping point
-  // FAULT: a latched cause damps (StopKind::Damp) until reset; else FAULT holds.
+  // FAULT: the joints a latched cause damps (StopKind::Damp: their measurement or drive is not
+  // trusted) until the reset; every other joint holds. fault_damping_: at least one is.
+  std::unique_ptr<bool[]> damped_;
   bool fault_damping_ = false;
   uint8_t fault_motor_bits_ = 0;  // the motor bits of this FAULT's motor_fault events, or-ed
   int64_t fault_cycles_ = 0;      // cycles in FAULT (the latch-clearing cadence)

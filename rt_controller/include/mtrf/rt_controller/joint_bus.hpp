@@ -29,6 +29,7 @@ class JointBus {
 
   std::size_t joint_count() const { return layout_->joint_count(); }
   std::size_t bus_count() const { return buses_.size(); }
+  const hw::Layout& layout() const { return *layout_; }
   hw::Bus& bus(std::size_t i) { return *buses_[i]; }
 
   // Drains every bus. Accepted replies overwrite replies[j] and set replied[j] = true (replied is

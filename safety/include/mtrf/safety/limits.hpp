@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "mtrf/safety/event_list.hpp"
@@ -53,13 +54,16 @@ class SoftLimits {
 class HardLimitMonitor {
  public:
   HardLimitMonitor(std::vector<JointLimits> limits, LimitRules rules, double dt_s);
-  // Checks the measured state of every joint. Returns true when all are inside limits; otherwise
-  // false with the first violation in `fault` (code, joint, measured, limit).
+  // Checks the measured state of every joint. Writes one event (code, joint, measured, limit) for
+  // each joint outside its limits into `faults`, which has room for every joint: that joint's
+  // first violation in the order position, velocity, temperature, encoder spike. Returns how
+  // many it wrote (0: all inside). Every joint is named, not only the first, because the
+  // reaction differs per joint (a joint whose reading jumped is no longer trusted).
   // `fresh` (nullptr: every joint) says which joints' measurements are new this cycle: the spike
   // check compares a joint's position with its previous fresh one and allows the step of every
   // cycle in between, so replies that come back after a gap are not taken for a spike.
-  bool check_rt(const double* q_rad, const double* qd_rad_s, const double* temperature_C,
-                Event& fault, const bool* fresh = nullptr);
+  std::size_t check_rt(const double* q_rad, const double* qd_rad_s, const double* temperature_C,
+                       std::span<Event> faults, const bool* fresh = nullptr);
   // Position, velocity and temperature only, without touching the spike history: "is the robot
   // inside its limits now?" (reset_fault's precondition). The first joint outside them, or -1.
   int first_outside_rt(const double* q_rad, const double* qd_rad_s,
