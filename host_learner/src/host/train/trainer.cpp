@@ -378,7 +378,22 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
                r.id.c_str(), static_cast<long long>(state_.env_steps), why.what(),
                static_cast<long long>(backoff.count()), static_cast<long long>(fault_resets_));
   checkpoint();
-  const auto until = Clock::now() + o_.reconnect_s;
+  // reconnect_s is counted in controller time (CTRL_STATUS cycles): a lockstep controller on a
+  // loaded machine runs slower than the wall clock, and what a reset waits for (the joints coming
+  // to rest, a motor's latch clearing) passes in its time. A controller that stops reporting is
+  // given reconnect_s of wall time; one that restarted (its count went back) is counted anew.
+  const int64_t cycles_allowed = o_.reconnect_s.count() * robot_.rates.control_hz;
+  int64_t cycles_from = -1, cycles_seen = -1;
+  auto heard_at = Clock::now();
+  auto out_of_time = [&] {
+    const auto t = Clock::now();
+    if (const auto& st = r.env->status(); st && st->cycles != cycles_seen) {
+      if (cycles_from < 0 || st->cycles < cycles_seen) cycles_from = st->cycles;
+      cycles_seen = st->cycles;
+      heard_at = t;
+    }
+    return cycles_seen - cycles_from > cycles_allowed || t - heard_at > o_.reconnect_s;
+  };
   const auto reset_from = Clock::now() + backoff;
   auto next_try = reset_from;
   int attempts = 0;
@@ -409,7 +424,7 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
               }
               next_try = t + std::chrono::milliseconds(250);
             }
-            return t > until;
+            return out_of_time();
           },
           "controller out of FAULT after reset_fault");
       if (stop_requested()) return;  // the run loop stops with the checkpoint above
@@ -424,7 +439,7 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
             RobotError::Kind::Fault,
             "still in FAULT (fault bits " + std::to_string(r.env->status()->fault_bits) +
                 ") after " + std::to_string(attempts) + " reset_fault in " +
-                std::to_string(o_.reconnect_s.count()) + " s (the controller: " +
+                std::to_string(o_.reconnect_s.count()) + " s of controller time (the controller: " +
                 (r.env->status()->reset_blocked.empty()
                      ? std::string("a reset would be accepted now")
                      : r.env->status()->reset_blocked) +
@@ -437,7 +452,7 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
       std::fprintf(stderr, "train: %s reset after %d reset_fault\n", r.id.c_str(), attempts);
       return;
     } catch (const RobotError& e) {
-      if (Clock::now() > until || e.kind() == RobotError::Kind::Setup) throw;
+      if (out_of_time() || e.kind() == RobotError::Kind::Setup) throw;
       if (e.kind() == RobotError::Kind::Fault && needs_person(r)) {
         wait_for_person(r, e);
         return;
