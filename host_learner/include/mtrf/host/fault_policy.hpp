@@ -49,13 +49,36 @@ class FaultPolicy {
   int resets_in_window(Clock::time_point now) const;
 
   std::string source_;
-  uint64_t reset_mask_ = 0;            // bit k: code k is reset
+  uint64_t reset_mask_ = 0;             // bit k: code k is reset
   bool motor_command_timeout_ = false;  // motor_fault with only COMMAND_TIMEOUT / DISABLED bits
   bool waits_for_person_ = true;
   int budget_resets_ = 0;
   double window_s_ = 3600.0;
   double first_s_ = 1.0, max_s_ = 60.0;
   std::deque<Clock::time_point> resets_;  // within the last window
+};
+
+// How long a FAULT's reset_fault attempts go on: `allowed_s` of controller time, counted in the
+// cycles CTRL_STATUS reports, so that a lockstep controller on a loaded machine (slower than the
+// wall clock) is given the same robot time for what a reset waits for (the joints coming to
+// rest, a motor's latch clearing). A controller that stops reporting is given `allowed_s` of wall
+// time since its last new report; one that restarted (its count went back) is counted anew.
+class ResetDeadline {
+ public:
+  using Clock = std::chrono::steady_clock;
+  ResetDeadline(std::chrono::seconds allowed_s, int control_hz, Clock::time_point now)
+      : allowed_cycles_(allowed_s.count() * control_hz), allowed_s_(allowed_s), heard_at_(now) {}
+  // Notes the newest status's cycle count (none yet: -1).
+  void observe(int64_t cycles, Clock::time_point now);
+  bool passed(Clock::time_point now) const {
+    return seen_ - from_ > allowed_cycles_ || now - heard_at_ > allowed_s_;
+  }
+
+ private:
+  int64_t allowed_cycles_;
+  std::chrono::seconds allowed_s_;
+  int64_t from_ = -1, seen_ = -1;
+  Clock::time_point heard_at_;
 };
 
 }  // namespace mtrf::host

@@ -59,8 +59,9 @@ FaultPolicy FaultPolicy::read(FamilyConfig& c) {
       continue;
     }
     if (msg::persons_action(code) != nullptr && !simulated_operator) {
-      c.fail("reset_codes", name,
-             "needs a person (" + std::string(persons_action(code)) + "): the host never resets it");
+      c.fail(
+          "reset_codes", name,
+          "needs a person (" + std::string(persons_action(code)) + "): the host never resets it");
       continue;
     }
     p.reset_mask_ |= uint64_t{1} << code;
@@ -124,6 +125,13 @@ std::chrono::milliseconds FaultPolicy::delay(Clock::time_point now) const {
   const int before = resets_in_window(now);
   const double s = std::min(max_s_, first_s_ * std::pow(2.0, std::min(before, 30)));
   return std::chrono::milliseconds(static_cast<int64_t>(std::llround(s * 1000.0)));
+}
+
+void ResetDeadline::observe(int64_t cycles, Clock::time_point now) {
+  if (cycles < 0 || cycles == seen_) return;
+  if (from_ < 0 || cycles < seen_) from_ = cycles;
+  seen_ = cycles;
+  heard_at_ = now;
 }
 
 }  // namespace mtrf::host

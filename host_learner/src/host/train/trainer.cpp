@@ -378,21 +378,11 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
                r.id.c_str(), static_cast<long long>(state_.env_steps), why.what(),
                static_cast<long long>(backoff.count()), static_cast<long long>(fault_resets_));
   checkpoint();
-  // reconnect_s is counted in controller time (CTRL_STATUS cycles): a lockstep controller on a
-  // loaded machine runs slower than the wall clock, and what a reset waits for (the joints coming
-  // to rest, a motor's latch clearing) passes in its time. A controller that stops reporting is
-  // given reconnect_s of wall time; one that restarted (its count went back) is counted anew.
-  const int64_t cycles_allowed = o_.reconnect_s.count() * robot_.rates.control_hz;
-  int64_t cycles_from = -1, cycles_seen = -1;
-  auto heard_at = Clock::now();
+  ResetDeadline deadline(o_.reconnect_s, robot_.rates.control_hz, Clock::now());
   auto out_of_time = [&] {
     const auto t = Clock::now();
-    if (const auto& st = r.env->status(); st && st->cycles != cycles_seen) {
-      if (cycles_from < 0 || st->cycles < cycles_seen) cycles_from = st->cycles;
-      cycles_seen = st->cycles;
-      heard_at = t;
-    }
-    return cycles_seen - cycles_from > cycles_allowed || t - heard_at > o_.reconnect_s;
+    if (const auto& st = r.env->status()) deadline.observe(st->cycles, t);
+    return deadline.passed(t);
   };
   const auto reset_from = Clock::now() + backoff;
   auto next_try = reset_from;
