@@ -5,6 +5,7 @@ add_library(mtrf_rt_controller
   src/config_check.cpp
   src/controller.cpp
   src/controller_fault.cpp
+  src/controller_recovery.cpp
   src/cycle_record.cpp
   src/controller_config.cpp
   src/joint_bus.cpp

@@ -96,6 +96,8 @@ Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gra
       tau_(n_, 0.0),
       motor_faults_(n_, 0),
       limit_faults_(n_),
+      recovery_target_(n_, 0.0),
+      jacobian_(3 * n_, 0.0),
       damped_(new bool[n_]()) {
   if (config_.has_workspace) {
     const double lo[3] = {config_.workspace_min_m[0], config_.workspace_min_m[1],
@@ -103,6 +105,11 @@ Controller::Controller(ControllerConfig config, JointBus& bus, GravityModel& gra
     const double hi[3] = {config_.workspace_max_m[0], config_.workspace_max_m[1],
                           config_.workspace_max_m[2]};
     workspace_ = std::make_unique<safety::WorkspaceBox>(lo, hi);
+    // Where RECOVERING brings the EE (controller_recovery.cpp).
+    std::vector<double> home(n_);
+    for (std::size_t j = 0; j < n_; ++j) home[j] = config_.joints[j].home_rad;
+    gravity_->gravity_rt(home.data(), tau_g_.data());
+    home_ee_valid_ = gravity_->ee_position_rt(home_ee_m_);
   }
   for (const JointConfig& jc : config_.joints) has_arm_joints_ = has_arm_joints_ || jc.arm;
   set_limiter_scale_rt(1.0);
@@ -356,8 +363,7 @@ void Controller::choose_limiter_target_rt() {
       }
     }
     if (mode == safety::Mode::Recovering) {
-      set_limiter_scale_rt(config_.recovery_limit_scale);
-      recovery_cycles_ = 0;
+      start_recovery_rt();
     } else if (last_mode_ == safety::Mode::Recovering) {
       set_limiter_scale_rt(1.0);  // faulted during the move
     }
@@ -378,16 +384,19 @@ void Controller::choose_limiter_target_rt() {
     stop_braking_ = true;
   }
 
+  const bool recovering = mode == safety::Mode::Recovering && !stopping_;
+  if (recovering) aim_into_box_rt();
   for (std::size_t j = 0; j < n_; ++j) {
-    // RECOVERING brings the arm home (the box is the arm's) and holds the hand where the reset
-    // found it: fingers driven home against contact that let go would snap. A robot without an
-    // arm (the gantry pincer) brings every joint home.
-    const bool homing =
-        !stopping_ && (mode == safety::Mode::Init || (mode == safety::Mode::Recovering &&
-                                                      (config_.joints[j].arm || !has_arm_joints_)));
+    // RECOVERING moves the arm (the box is the arm's) and holds the hand where the reset found
+    // it: fingers driven home against contact that let go would snap. A robot without an arm
+    // (the gantry pincer) brings every joint home.
+    const bool homing = !stopping_ && (mode == safety::Mode::Init ||
+                                       (recovering && (config_.joints[j].arm || !has_arm_joints_)));
     lim_in_.target_position[j] = mode == safety::Mode::Running ? action_target_[j]
-                                 : homing                      ? config_.joints[j].home_rad
-                                                               : hold_target_[j];
+                                 : homing && recovering && recovery_stage_ != RecoveryStage::Home
+                                     ? recovery_target_[j]
+                                 : homing ? config_.joints[j].home_rad
+                                          : hold_target_[j];
   }
   const LimiterResult r = limiter_.update_rt(lim_in_, lim_out_);
   if (is_error(r)) {
@@ -427,31 +436,6 @@ void Controller::choose_limiter_target_rt() {
         e.joint = static_cast<int32_t>(j);
       }
     }
-    fault_rt(e);
-  }
-}
-
-void Controller::step_recovery_rt(LimiterResult r) {
-  // Arrived: the setpoint reached home, the measured EE is back where the workspace rule does
-  // not fault (inside the box grown by its margin) and the robot is still. Not "every joint at
-  // home": contact (an object, the table) may hold a finger or the wrist off its home, and IDLE
-  // then holds the measured q instead of pressing on.
-  bool arrived = r == LimiterResult::Finished && ee_valid_ && workspace_ &&
-                 workspace_->contains_rt(ee_m_, config_.workspace_fault_margin_m);
-  for (std::size_t j = 0; j < n_ && arrived; ++j)
-    arrived = std::abs(qd_[j]) <= config_.recovery_start_velocity_max_rad_s;
-  if (arrived) {
-    modes_.recovery_done_rt(events_);
-    reseed_from_measured_rt();  // IDLE as after any reset: targets at the measured q
-    set_limiter_scale_rt(1.0);
-    last_mode_ = modes_.mode();
-    return;
-  }
-  if (++recovery_cycles_ * config_.period_s > config_.recovery_timeout_s) {
-    safety::Event e;
-    e.code = safety::FaultCode::Workspace;
-    e.measured = ee_valid_ && workspace_ ? workspace_->outside_by_rt(ee_m_) : 0.0;
-    e.limit = 0.0;  // recovery did not bring the EE inside the box in time
     fault_rt(e);
   }
 }

@@ -176,7 +176,8 @@ IkResult Kinematics::solve(const Pose& target, double* q_rad) {
 MujocoGravity::MujocoGravity(const MjcfModel& model)
     : model_(&model),
       data_(mj_makeData(model.model())),
-      bias_(static_cast<std::size_t>(model.model()->nv)) {
+      bias_(static_cast<std::size_t>(model.model()->nv)),
+      jacp_(3 * static_cast<std::size_t>(model.model()->nv)) {
   for (int i = 0; i < model.model()->nv; ++i) data_->qvel[i] = 0;
 }
 
@@ -203,6 +204,19 @@ namespace mtrf::rt {
 bool MujocoGravity::ee_position_rt(double* p_m) const noexcept {
   const int s = model_->ee_site();
   for (int i = 0; i < 3; ++i) p_m[i] = data_->site_xpos[3 * s + i];
+  return true;
+}
+
+bool MujocoGravity::ee_jacobian_rt(double* jacobian_m_per_rad) noexcept {
+  // gravity_rt ran mj_kinematics and mj_comPos at this q: all that mj_jacSite reads.
+  const int nv = model_->model()->nv;
+  mj_jacSite(model_->model(), data_, jacp_.data(), nullptr, model_->ee_site());
+  const std::size_t n = model_->n_joints();
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto dof = static_cast<std::size_t>(model_->dof_adr(j));
+    for (std::size_t i = 0; i < 3; ++i)
+      jacobian_m_per_rad[i * n + j] = jacp_[i * static_cast<std::size_t>(nv) + dof];
+  }
   return true;
 }
 

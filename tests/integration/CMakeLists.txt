@@ -128,10 +128,10 @@ set_tests_properties(
   ControllerKill.RealtimeMotorsGoLimpWithin25msOfTheLastCommandAndARestartReachesIdle
   PROPERTIES RUN_SERIAL TRUE)
 
-# A workspace FAULT (arm swung out of the box) resets into RECOVERING: a slow move home, then
+# A workspace FAULT (arm swung out of the box) resets into RECOVERING: a slow move into the box, then
 # IDLE and a new session (docs/safety.md "Workspace recovery").
 mtrf_add_process_test(workspace_recovery_tests workspace_recovery_test.cpp
-  WorkspaceRecovery.AWorkspaceFaultResetsIntoASlowMoveHomeThenIdleAndANewSessionRuns
+  WorkspaceRecovery.AWorkspaceFaultResetsIntoASlowMoveIntoTheBoxThenIdleAndANewSessionRuns
   "integration;fault" 300)
 target_link_libraries(workspace_recovery_tests PRIVATE mujoco::mujoco)
 

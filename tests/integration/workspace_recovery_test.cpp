@@ -7,9 +7,9 @@
 // paused, arm_j0 (the vertical base axis) in steps of 0.3 x the encoder-spike threshold, so the
 // controller sees a plausible motion and only the box is violated.
 // Expected reaction: FAULT with the workspace bit alone (code 7) as soon as the measured EE is
-// more than workspace_fault_margin_m outside the box; physics resumed, FAULT damps only and the
-// arm sags; reset_fault (refused while the arm still moves) is accepted into RECOVERING, which
-// refuses actions (counted: no session), moves the arm home at 1/4 of its limits with gravity
+// more than workspace_fault_margin_m outside the box; physics resumed, FAULT holds; reset_fault
+// (refused while the arm still moves) is accepted into RECOVERING, which refuses actions
+// (counted: no session), moves the EE back into the box at 1/4 of the arm's limits with gravity
 // feed-forward and holds the hand where it was. Deadline: IDLE, with the EE back where the
 // workspace rule does not fault (the box grown by its 5 cm margin), within 15 s of controller
 // time after RECOVERING began (the controller's own limit is recovery_timeout_s = 30 s);
@@ -22,8 +22,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -105,34 +107,35 @@ class SimState {
   int64_t seq_ = 1;
 };
 
-TEST(WorkspaceRecovery, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdleAndANewSessionRuns) {
-  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+// sim_bridge (basketball scene) and rt_controller in lockstep, the test as the host.
+struct RecoveryStack {
   const std::string robot = kRoot + "/config/robots/dhand_sawyer.yaml";
   const std::string scene = kRoot + "/models/scenes/basketball.xml";
   const robot::Description d = robot::load_description(robot);
-  Host host(d);
-  ASSERT_TRUE(host.good());
-  SimState sim_state(d, scene);
-  testing::Process sim(
+  Host host{d};
+  SimState sim_state{d, scene};
+  testing::Process sim{
       {MTRF_SIM_BRIDGE, "--robot", robot, "--scene", scene, "--lockstep", "--lcm-url", kUrl},
-      log_path("recovery_sim"));
-  testing::Process ctrl({MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--lockstep",
+      log_path("recovery_sim")};
+  testing::Process ctrl{{MTRF_RT_CONTROLLER, "--robot", robot, "--bus", "shm", "--lockstep",
                          "--no-auth", "--lcm-url", kUrl},
-                        log_path("recovery_ctrl"));
-  ASSERT_TRUE(sim.started() && ctrl.started());
-  auto spin_both = [&](std::chrono::milliseconds ms) {
+                        log_path("recovery_ctrl")};
+
+  bool started() { return host.good() && sim.started() && ctrl.started(); }
+  void spin_both(std::chrono::milliseconds ms) {
     host.spin(ms);
     sim_state.spin(0ms);
-  };
-  auto until = [&](auto pred, std::chrono::milliseconds timeout) {
+  }
+  template <class Pred>
+  bool until(Pred pred, std::chrono::milliseconds timeout) {
     const auto end = Clock::now() + timeout;
     while (!pred()) {
       if (Clock::now() > end) return false;
       spin_both(10ms);
     }
     return true;
-  };
-  auto describe = [&] {
+  }
+  std::string describe() const {
     std::string out = host.status ? "mode " + std::to_string(host.status->mode) + ", fault bits " +
                                         std::to_string(host.status->fault_bits)
                                   : std::string("no status");
@@ -140,25 +143,55 @@ TEST(WorkspaceRecovery, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdleAndANewSes
     for (const auto& e : host.events)
       if (e.find("torque") == std::string::npos) out += " " + e + ";";
     return out;
+  }
+  // Physics paused, confirmed by two SIM_STATE records with the same time; that time.
+  double pause() {
+    host.sim(sim_command_t::VERB_PAUSE, 0, "", 0, 0);
+    double last_t = NAN, paused_t = NAN;
+    int64_t seen = sim_state.records;
+    until(
+        [&] {
+          if (sim_state.records == seen) return false;
+          seen = sim_state.records;
+          const bool frozen = sim_state.latest->value == last_t;
+          last_t = sim_state.latest->value;
+          if (frozen) paused_t = last_t;
+          return frozen;
+        },
+        20s);
+    return paused_t;
+  }
+  // Physics on again, confirmed by SIM_STATE's time moving past `paused_t` (asked again if not).
+  bool resume(double paused_t) {
+    auto resumed = [&] { return sim_state.latest->value > paused_t; };
+    for (int tries = 0; tries < 5 && !resumed(); ++tries) {
+      host.sim(sim_command_t::VERB_RESUME, 0, "", 0, 0);
+      until(resumed, 2s);
+    }
+    return resumed();
+  }
+};
+
+TEST(WorkspaceRecovery, AWorkspaceFaultResetsIntoASlowMoveIntoTheBoxThenIdleAndANewSessionRuns) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+  RecoveryStack stack;
+  ASSERT_TRUE(stack.started());
+  const robot::Description& d = stack.d;
+  Host& host = stack.host;
+  SimState& sim_state = stack.sim_state;
+  testing::Process& sim = stack.sim;
+  testing::Process& ctrl = stack.ctrl;
+  auto until = [&](auto pred, std::chrono::milliseconds timeout) {
+    return stack.until(pred, timeout);
   };
+  auto describe = [&] { return stack.describe(); };
   ASSERT_TRUE(until([&] { return host.status && host.status->mode == C::MODE_IDLE; }, 60s))
       << describe() << "\n"
       << ctrl.log();
 
   // 1. Physics paused; the frozen state (two records with the same time).
-  host.sim(sim_command_t::VERB_PAUSE, 0, "", 0, 0);
-  double last_t = NAN;
-  int64_t seen = sim_state.records;
-  ASSERT_TRUE(until(
-      [&] {
-        if (sim_state.records == seen) return false;
-        seen = sim_state.records;
-        const bool frozen = sim_state.latest->value == last_t;
-        last_t = sim_state.latest->value;
-        return frozen;
-      },
-      20s))
-      << "physics never paused";
+  const double paused_t = stack.pause();
+  ASSERT_FALSE(std::isnan(paused_t)) << "physics never paused";
   std::vector<double> qpos = sim_state.latest->qpos;
   const std::vector<double> qvel(sim_state.latest->qvel.size(), 0.0);
 
@@ -200,13 +233,7 @@ TEST(WorkspaceRecovery, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdleAndANewSes
   // 3. Physics on: FAULT damps only, the arm sags. reset_fault every 250 ms, as the host's
   // the host's fault policy does; refused while the arm still moves.
   // Physics on, confirmed by SIM_STATE's time moving again (asked again if it does not).
-  const double paused_t = sim_state.latest->value;
-  auto resumed = [&] { return sim_state.latest->value > paused_t; };
-  for (int tries = 0; tries < 5 && !resumed(); ++tries) {
-    host.sim(sim_command_t::VERB_RESUME, 0, "", 0, 0);
-    until(resumed, 2s);
-  }
-  ASSERT_TRUE(resumed()) << "physics never resumed";
+  ASSERT_TRUE(stack.resume(paused_t)) << "physics never resumed";
   int resets = 0;
   auto next_reset = Clock::now() + 500ms;
   ASSERT_TRUE(until(
@@ -294,8 +321,8 @@ TEST(WorkspaceRecovery, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdleAndANewSes
   EXPECT_TRUE(cleared) << describe();
 
   // The EE is back where the workspace rule does not fault: inside the box grown by the 5 cm
-  // workspace_fault_margin_m (an observation of IDLE, published after the move). Measured: well
-  // inside the box itself, at the home pose's (0.45, 0.18, 0.27) m.
+  // workspace_fault_margin_m (an observation of IDLE, published after the move). Measured: inside
+  // the box itself, at (0.44, 0.35, 0.29) m.
   const int64_t obs_before = host.obs_count;
   ASSERT_TRUE(until(
       [&] { return host.obs_count > obs_before + 1 && host.obs->mode == C::MODE_IDLE; }, 10s));
@@ -332,6 +359,91 @@ TEST(WorkspaceRecovery, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdleAndANewSes
   EXPECT_EQ(ctrl.wait_exit(10s), 0) << ctrl.log();
   sim.signal(SIGTERM);
   sim.wait_exit(10s);
+}
+
+// The numbers in the list of `key: [...]` in a fixture file.
+std::vector<double> read_list(const std::string& path, const std::string& key) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(key + ": [", 0) != 0) continue;
+    std::string body = line.substr(key.size() + 3);
+    std::replace(body.begin(), body.end(), ',', ' ');
+    std::replace(body.begin(), body.end(), ']', ' ');
+    std::istringstream numbers(body);
+    std::vector<double> out;
+    for (double v; numbers >> v;) out.push_back(v);
+    return out;
+  }
+  throw std::runtime_error(path + ": no " + key);
+}
+
+// Fault: the hand by the arena's left side with the EE 5 cm outside the box, a state recorded in
+// basketball training (tests/integration/fixtures/basketball_outside_box.yaml; the ball where it
+// was), restored with physics paused: the teleport faults (encoder_spike), the reset is accepted
+// into RECOVERING (only the box is left) and physics resumes. A straight joint-space move home from
+// here sweeps the hand behind the base into contact and was blocked for 90 s. Expected: RECOVERING
+// brings the EE back into the box and ends in IDLE within 15 s of controller time (the
+// controller's own deadline is 30 s), with no FAULT, no torque above its limit and no joint
+// outside its hard range meanwhile.
+TEST(WorkspaceRecovery, ARecordedStateOutsideTheBoxRecoversIntoItWithoutContactBlockingTheMove) {
+  if (std::getenv("MTRF_IN_NETNS") == nullptr) GTEST_SKIP() << "not inside scripts/netns-run";
+  RecoveryStack stack;
+  ASSERT_TRUE(stack.started());
+  Host& host = stack.host;
+  SimState& sim_state = stack.sim_state;
+  ASSERT_TRUE(stack.until([&] { return host.status && host.status->mode == C::MODE_IDLE; }, 60s))
+      << stack.describe() << "\n"
+      << stack.ctrl.log();
+  const std::vector<double> qpos =
+      read_list(kRoot + "/tests/integration/fixtures/basketball_outside_box.yaml", "qpos");
+  const double paused_t = stack.pause();
+  ASSERT_FALSE(std::isnan(paused_t)) << "physics never paused";
+  ASSERT_EQ(qpos.size(), sim_state.latest->qpos.size());
+  sim_state.set_state(qpos, std::vector<double>(sim_state.latest->qvel.size(), 0.0));
+  // The teleport's jumps fault (encoder_spike); the reset finds the EE outside the box.
+  ASSERT_TRUE(stack.until([&] { return host.status->mode == C::MODE_FAULT; }, 20s))
+      << stack.describe();
+  auto next_reset = Clock::now();
+  ASSERT_TRUE(stack.until(
+      [&] {
+        if (host.status->mode == C::MODE_RECOVERING) return true;
+        if (Clock::now() >= next_reset) {
+          host.command(command_t::VERB_RESET_FAULT, 0);
+          next_reset = Clock::now() + 250ms;
+        }
+        return false;
+      },
+      20s))
+      << "reset_fault never accepted: " << stack.describe();
+  const int64_t recovering_from = host.status->cycles;
+  ASSERT_TRUE(stack.resume(paused_t)) << "physics never resumed";
+  host.reset_worst();
+  host.events.clear();
+  bool faulted = false;
+  ASSERT_TRUE(stack.until(
+      [&] {
+        faulted = faulted || host.status->mode == C::MODE_FAULT;
+        return host.status->mode != C::MODE_RECOVERING;
+      },
+      120s))
+      << stack.describe();
+  const double recovery_s =
+      static_cast<double>(host.status->cycles - recovering_from) / stack.d.rates.control_hz;
+  std::printf(
+      "[ recovery ] from the recorded state: RECOVERING -> mode %d in %.2f s of controller "
+      "time; EE (%.3f, %.3f, %.3f) m\n",
+      host.status->mode, recovery_s, host.obs ? host.obs->ee_pos[0] : NAN,
+      host.obs ? host.obs->ee_pos[1] : NAN, host.obs ? host.obs->ee_pos[2] : NAN);
+  EXPECT_FALSE(faulted) << stack.describe();
+  EXPECT_EQ(host.status->mode, C::MODE_IDLE) << stack.describe();
+  EXPECT_LE(recovery_s, 15.0);
+  EXPECT_LE(host.worst_torque_excess_Nm, 0.0) << host.worst_joint;
+  EXPECT_LE(host.worst_position_excess_rad, 0.0) << host.worst_joint;
+  stack.ctrl.signal(SIGTERM);
+  EXPECT_EQ(stack.ctrl.wait_exit(10s), 0) << stack.ctrl.log();
+  stack.sim.signal(SIGTERM);
+  stack.sim.wait_exit(10s);
 }
 
 }  // namespace

@@ -1,11 +1,14 @@
-// The RT thread allocates nothing (docs/design.md §6): 10 000 controller cycles in RUNNING with a new
-// target every cycle (a limiter re-plan each time), soft clamps, torque clamps and events, on
-// the loopback bus, make zero heap allocations on the calling thread.
+// The RT thread allocates nothing (docs/design.md §6): 10 000 controller cycles in RUNNING with a
+// new target every cycle (a limiter re-plan each time), soft clamps, torque clamps and events, on
+// the loopback bus, make zero heap allocations on the calling thread; so do a workspace FAULT,
+// its hold, the reset and RECOVERING's move into the box with the MuJoCo model (gravity, the
+// end-effector Jacobian), through to IDLE.
 
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
 #include "loopback_rig.hpp"
+#include "mtrf/rt_controller/kinematic_model.hpp"
 
 namespace mtrf::rt {
 namespace {
@@ -53,6 +56,43 @@ TEST(ControllerAllocation, TenThousandCyclesAllocateNothing) {
   }
   const uint64_t allocations = testing::stop_counting_allocations();
   EXPECT_EQ(rig.mode(), safety::Mode::Running);
+  EXPECT_EQ(allocations, 0U);
+}
+
+TEST(ControllerAllocation, AWorkspaceFaultItsHoldResetAndRecoveryAllocateNothing) {
+  testing::LoopbackRig rig;
+  MjcfModel model(rig.description.resolve_path(rig.description.models.kinematics_mjcf),
+                  rig.description);
+  MujocoGravity gravity(model), plant_gravity(model);
+  rig.controller = std::make_unique<Controller>(rig.config, *rig.joint_bus, gravity, rig.channels);
+  rig.plant_gravity = &plant_gravity;
+  rig.q = rig.home();
+  ASSERT_TRUE(rig.bring_up());
+  rig.command(safety::Verb::StartSession, 1);
+  rig.cycle();
+  ASSERT_EQ(rig.mode(), safety::Mode::Running);
+  std::vector<double> out = rig.home();
+  out[0] += 1.5;  // swings the EE out of the box sideways
+  safety::Event e;
+  auto drain = [&] {
+    while (rig.channels.events.pop(e)) {
+    }
+  };
+  bool faulted = false, recovering = false, idle = false;
+  testing::start_counting_allocations();
+  for (int i = 0; i < 30'000 && !idle; ++i) {
+    if (!faulted && i % 100 == 0) rig.target(out, 1, i);
+    rig.cycle();
+    drain();
+    if (!faulted && rig.mode() == safety::Mode::Fault) faulted = true;
+    // Once the hold has come to rest (the reset is refused before), reset every 250 ms.
+    if (faulted && !recovering && i % 250 == 0) rig.command(safety::Verb::ResetFault, 0);
+    if (rig.mode() == safety::Mode::Recovering) recovering = true;
+    if (recovering && rig.mode() == safety::Mode::Idle) idle = true;
+  }
+  const uint64_t allocations = testing::stop_counting_allocations();
+  ASSERT_TRUE(faulted && recovering && idle)
+      << "faulted " << faulted << ", recovering " << recovering << ", idle " << idle;
   EXPECT_EQ(allocations, 0U);
 }
 

@@ -715,14 +715,31 @@ TEST(ControllerWorkspace, FaultsWhenTheMeasuredEndEffectorLeavesTheBox) {
   EXPECT_TRUE(has_event(events, FaultCode::Workspace)) << seen;
 }
 
+// Distance [m] of point p from the segment a-b.
+double distance_from_segment(const double* p, const double* a, const double* b) {
+  double ab[3], ap[3], ab2 = 0, t = 0;
+  for (int i = 0; i < 3; ++i) {
+    ab[i] = b[i] - a[i];
+    ap[i] = p[i] - a[i];
+    ab2 += ab[i] * ab[i];
+    t += ap[i] * ab[i];
+  }
+  t = ab2 > 0 ? std::clamp(t / ab2, 0.0, 1.0) : 0.0;
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) d2 += (ap[i] - t * ab[i]) * (ap[i] - t * ab[i]);
+  return std::sqrt(d2);
+}
+
 // Fault: the measured EE leaves the workspace box (arm swung sideways by joint targets), FAULT
 // brakes the arm to a hold. Expected (docs/safety.md "Workspace recovery"): reset_fault while
-// it still moves is refused, once still accepted into RECOVERING; the arm moves
-// home with gravity feed-forward at recovery_limit_scale of its limits (no measured |qd| above
-// half a joint's velocity limit) while the hand holds, targets sent meanwhile are not followed,
-// and within 15 s the EE is back in the box, the mode IDLE (setpoint = measured q) and a new
-// session starts.
-TEST(ControllerWorkspace, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdle) {
+// it still moves is refused, once still accepted into RECOVERING; the arm brings the EE straight
+// back into the box (until it is inside the box shrunk by half recovery_inset_m), then straight
+// to where it is at the home pose (no point of either leg farther than 3 cm from the line
+// between its ends), with gravity feed-forward at recovery_limit_scale of its limits (no
+// measured |qd| above half a joint's velocity limit) while the hand holds; targets sent
+// meanwhile are not followed, and within 15 s the EE is within recovery_arrive_m + 1 cm of the
+// home pose's, the mode IDLE (setpoint = measured q) and a new session starts.
+TEST(ControllerWorkspace, AWorkspaceFaultResetsIntoAStraightMoveIntoTheBoxThenToItsHomePoint) {
   GravityRig g;
   ASSERT_TRUE(g.start_running());
   LoopbackRig& rig = g.rig;
@@ -741,18 +758,35 @@ TEST(ControllerWorkspace, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdle) {
       << "the stop latched another fault";
   EXPECT_EQ(rig.state().reset_block, ResetBlock::None) << "still and only the box is left";
   rig.events();
+  const std::vector<double> hand_at_reset = rig.q;
   rig.command(Verb::ResetFault, 0);
   rig.cycle();
   ASSERT_EQ(rig.mode(), Mode::Recovering)
       << safety::to_string(static_cast<safety::CommandResult>(rig.state().last_command_result));
   std::vector<double> away = rig.home();
   away[2] += 0.8;
-  double peak_fraction = 0;  // of the velocity limit, worst joint
+  double peak_fraction = 0;                   // of the velocity limit, worst joint
+  std::vector<std::array<double, 3>> path;    // the EE until it is inside the shrunk box ...
+  std::vector<std::array<double, 3>> inward;  // ... and after
+  auto inside = [&](const double* p, double inset_m) {
+    for (std::size_t i = 0; i < 3; ++i)
+      if (p[i] < rig.config.workspace_min_m[i] + inset_m ||
+          p[i] > rig.config.workspace_max_m[i] - inset_m)
+        return false;
+    return true;
+  };
   int cycles = 0;
   while (rig.mode() == Mode::Recovering && cycles < 15000) {
     if (cycles % 100 == 0) rig.target(away, 1, g.seq++);  // the old session's targets: ignored
     rig.cycle();
     ++cycles;
+    std::array<double, 3> ee{};
+    ASSERT_TRUE(g.gravity.ee_position_rt(ee.data()));
+    if (path.empty() || !inside(path.back().data(), 0.5 * rig.config.recovery_inset_m)) {
+      path.push_back(ee);
+    } else {
+      inward.push_back(ee);
+    }
     for (std::size_t j = 0; j < rig.n; ++j) {
       peak_fraction =
           std::max(peak_fraction, std::abs(rig.qd[j]) / rig.config.joints[j].limits.velocity_rad_s);
@@ -760,21 +794,37 @@ TEST(ControllerWorkspace, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdle) {
   }
   ASSERT_EQ(rig.mode(), Mode::Idle) << "after " << cycles << " cycles";
   EXPECT_LE(cycles * rig.config.period_s, 15.0);
-  std::printf("[ recovery ] loopback: RECOVERING -> IDLE in %.2f s, peak |qd| %.2f of the limit\n",
-              cycles * rig.config.period_s, peak_fraction);
+  ASSERT_FALSE(inward.empty()) << "never inside the box";
+  double off_line_m = 0;
+  for (const auto* leg : {&path, &inward})
+    for (const auto& p : *leg)
+      off_line_m = std::max(
+          off_line_m, distance_from_segment(p.data(), leg->front().data(), leg->back().data()));
+  std::printf(
+      "[ recovery ] loopback: RECOVERING -> IDLE in %.2f s, peak |qd| %.2f of the limit; the EE "
+      "%.1f mm off its lines at most, from (%.3f %.3f %.3f) by (%.3f %.3f %.3f) to (%.3f %.3f "
+      "%.3f)\n",
+      cycles * rig.config.period_s, peak_fraction, off_line_m * 1e3, path.front()[0],
+      path.front()[1], path.front()[2], path.back()[0], path.back()[1], path.back()[2],
+      inward.back()[0], inward.back()[1], inward.back()[2]);
   EXPECT_LE(peak_fraction, 0.5);
+  EXPECT_LE(off_line_m, 0.03);
   const auto events = rig.events();
   EXPECT_FALSE(has_event(events, FaultCode::TorqueClamp));
-  double ee[3];
-  ASSERT_TRUE(g.gravity.ee_position_rt(ee));
-  const auto& lo = rig.config.workspace_min_m;
-  const auto& hi = rig.config.workspace_max_m;
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_GE(ee[i], lo[i]);
-    EXPECT_LE(ee[i], hi[i]);
+  double home_ee[3];
+  {
+    std::vector<double> tau(rig.n);
+    MujocoGravity at_home(g.model);
+    at_home.gravity_rt(rig.home().data(), tau.data());
+    at_home.ee_position_rt(home_ee);
   }
+  const auto& end = inward.back();
+  EXPECT_LE(std::hypot(end[0] - home_ee[0], end[1] - home_ee[1], end[2] - home_ee[2]),
+            rig.config.recovery_arrive_m + 0.01);
   for (std::size_t j = 0; j < rig.n; ++j) {
-    EXPECT_NEAR(rig.q[j], rig.home()[j], 0.02) << rig.description.joints[j].name;
+    if (!rig.config.joints[j].arm) {
+      EXPECT_NEAR(rig.q[j], hand_at_reset[j], 0.02) << rig.description.joints[j].name;
+    }
     EXPECT_NEAR(rig.state().q_setpoint_rad[j], rig.state().q_rad[j], 0.005);
   }
   rig.run_for(0.5);
@@ -783,6 +833,91 @@ TEST(ControllerWorkspace, AWorkspaceFaultResetsIntoASlowMoveHomeThenIdle) {
   rig.cycle();
   EXPECT_EQ(rig.mode(), Mode::Running);
   EXPECT_EQ(rig.state().fault_bits, 0U);
+}
+
+// Fault: as above, but a contact holds the arm where the reset found it (the plant does not move
+// its arm joints). Expected: the move into the box asks for no more than one
+// Cartesian step past where the arm is (no arm joint's setpoint more than 0.05 rad from its
+// measured q) while it tries; after recovery_stall_s without progress it turns to the move home
+// (an arm setpoint leads by more than 0.1 rad, toward home, within 1 s more); not arrived within
+// recovery_timeout_s, FAULT workspace again.
+TEST(ControllerWorkspace, AMoveIntoTheBoxThatAContactBlocksTurnsToTheMoveHome) {
+  GravityRig g;
+  ASSERT_TRUE(g.start_running());
+  LoopbackRig& rig = g.rig;
+  ASSERT_GT(g.swing_out_of_the_box(), 0.0);
+  ASSERT_GT(g.run_until_still(20.0), 0.0) << "the arm never came to rest";
+  rig.command(Verb::ResetFault, 0);
+  rig.cycle();
+  ASSERT_EQ(rig.mode(), Mode::Recovering);
+  const std::vector<double> held = rig.q;
+  rig.blocked.assign(rig.n, 0);
+  for (std::size_t j = 0; j < rig.n; ++j) rig.blocked[j] = rig.config.joints[j].arm ? 1 : 0;
+  double worst_lead_rad = 0;
+  int turned_at = -1;
+  const int stall_cycles = static_cast<int>(rig.config.recovery_stall_s / rig.config.period_s);
+  for (int i = 1; i <= stall_cycles + 1000 && turned_at < 0; ++i) {
+    rig.cycle();
+    ASSERT_EQ(rig.mode(), Mode::Recovering);
+    for (std::size_t j = 0; j < rig.n && turned_at < 0; ++j) {
+      if (!rig.config.joints[j].arm) continue;
+      const double lead = rig.state().q_setpoint_rad[j] - held[j];
+      if (std::abs(lead) > 0.1 && lead * (rig.home()[j] - held[j]) > 0) turned_at = i;
+      if (i < stall_cycles) worst_lead_rad = std::max(worst_lead_rad, std::abs(lead));
+    }
+  }
+  ASSERT_GT(turned_at, 0) << "never turned to the move home";
+  EXPECT_LE(worst_lead_rad, 0.05) << "pressed on past one step while it tried the way in";
+  EXPECT_GE(turned_at, stall_cycles);
+  const double faulted_s =
+      rig.run_until([&] { return rig.mode() == Mode::Fault; }, rig.config.recovery_timeout_s);
+  EXPECT_GT(faulted_s, 0.0);
+  EXPECT_TRUE(has_event(rig.events(), FaultCode::Workspace));
+}
+
+// Fault: as above, but once the EE is back inside the box a contact holds the arm there (the
+// plant does not move its arm joints). Expected: the move to the home point stalls and
+// RECOVERING ends where the arm is: IDLE after recovery_stall_s and within 15 s (the EE inside
+// the box, no FAULT), the setpoint at the measured q, the arm not home.
+TEST(ControllerWorkspace, AMoveThatAContactBlocksInsideTheBoxEndsInIdleWhereTheArmIs) {
+  GravityRig g;
+  ASSERT_TRUE(g.start_running());
+  LoopbackRig& rig = g.rig;
+  ASSERT_GT(g.swing_out_of_the_box(), 0.0);
+  ASSERT_GT(g.run_until_still(20.0), 0.0) << "the arm never came to rest";
+  rig.command(Verb::ResetFault, 0);
+  rig.cycle();
+  ASSERT_EQ(rig.mode(), Mode::Recovering);
+  const double inset_m = 0.5 * rig.config.recovery_inset_m;
+  const double in_s = rig.run_until(
+      [&] {
+        double ee[3];
+        g.gravity.ee_position_rt(ee);
+        for (std::size_t i = 0; i < 3; ++i)
+          if (ee[i] < rig.config.workspace_min_m[i] + inset_m ||
+              ee[i] > rig.config.workspace_max_m[i] - inset_m)
+            return false;
+        return true;
+      },
+      15.0);
+  ASSERT_GT(in_s, 0.0) << "the EE never came into the box";
+  rig.blocked.assign(rig.n, 0);
+  for (std::size_t j = 0; j < rig.n; ++j) rig.blocked[j] = rig.config.joints[j].arm ? 1 : 0;
+  const std::vector<double> held = rig.q;
+  const double idle_s = rig.run_until([&] { return rig.mode() != Mode::Recovering; }, 15.0);
+  ASSERT_GT(idle_s, 0.0) << "still RECOVERING";
+  EXPECT_GE(idle_s, rig.config.recovery_stall_s);
+  EXPECT_EQ(rig.mode(), Mode::Idle);
+  EXPECT_EQ(rig.state().fault_bits, 0U);
+  double farthest_from_home_rad = 0;
+  for (std::size_t j = 0; j < rig.n; ++j) {
+    EXPECT_NEAR(rig.state().q_setpoint_rad[j], rig.state().q_rad[j], 1e-9);
+    if (rig.config.joints[j].arm) {
+      EXPECT_EQ(rig.q[j], held[j]);
+      farthest_from_home_rad = std::max(farthest_from_home_rad, std::abs(rig.q[j] - rig.home()[j]));
+    }
+  }
+  EXPECT_GT(farthest_from_home_rad, 0.1);
 }
 
 // Fault: every frame on the buses lost for 30 ms, longer than the motors' 25 ms command

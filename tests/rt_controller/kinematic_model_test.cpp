@@ -187,6 +187,39 @@ TEST_F(KinematicModelTest, GravityEqualsMujocosBiasForceAtRest) {
   mj_deleteData(data);
 }
 
+// The RT end-effector Jacobian (RECOVERING's move into the box) is the derivative of the RT
+// end-effector position: at 20 random poses, every arm column within 1e-6 m/rad of a central
+// difference of 1e-6 rad.
+TEST_F(KinematicModelTest, TheEndEffectorJacobianIsTheDerivativeOfItsPosition) {
+  MujocoGravity gravity(model);
+  const std::size_t n = d.joints.size();
+  std::vector<double> tau(n), jacobian(3 * n);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  double worst = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> q = home;
+    for (int j : d.arm_joints()) q[static_cast<std::size_t>(j)] += u(rng);
+    gravity.gravity_rt(q.data(), tau.data());
+    ASSERT_TRUE(gravity.ee_jacobian_rt(jacobian.data()));
+    for (int j : d.arm_joints()) {
+      const auto c = static_cast<std::size_t>(j);
+      constexpr double kStep = 1e-6;
+      double plus[3], minus[3];
+      std::vector<double> qp = q, qm = q;
+      qp[c] += kStep;
+      qm[c] -= kStep;
+      gravity.gravity_rt(qp.data(), tau.data());
+      gravity.ee_position_rt(plus);
+      gravity.gravity_rt(qm.data(), tau.data());
+      gravity.ee_position_rt(minus);
+      for (std::size_t i = 0; i < 3; ++i)
+        worst = std::max(worst, std::abs(jacobian[i * n + c] - (plus[i] - minus[i]) / (2 * kStep)));
+    }
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
 TEST_F(KinematicModelTest, RefusesAModelWithoutTheDescriptionsJoints) {
   robot::Description other = d;
   other.joints[3].name = "no_such_joint";

@@ -87,6 +87,10 @@ class LoopbackRig {
       firmware->torques_rt(q.data(), qd.data(), t_s + k * h, tau.data());
       if (plant_gravity != nullptr) plant_gravity->gravity_rt(q.data(), gravity_Nm.data());
       for (std::size_t j = 0; j < n; ++j) {
+        if (j < blocked.size() && blocked[j] != 0) {
+          qd[j] = 0.0;
+          continue;
+        }
         const double g =
             plant_gravity != nullptr && description.joints[j].kind == robot::JointKind::arm
                 ? gravity_Nm[j]
@@ -168,6 +172,7 @@ class LoopbackRig {
   std::unique_ptr<sim::VirtualFirmware> firmware;
   std::vector<double> q, qd, tau, inertia, damping;
   std::vector<double> external_Nm;        // disturbance torques on the plant, per joint
+  std::vector<uint8_t> blocked;           // joints a contact holds where they are, per joint
   GravityModel* plant_gravity = nullptr;  // gravity the plant feels (arm joints), none by default
   std::vector<double> gravity_Nm = std::vector<double>(64, 0.0);
   int64_t last_step_ns = 0;  // duration of the last controller step_rt()

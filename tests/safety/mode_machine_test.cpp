@@ -130,7 +130,7 @@ TEST_F(ModeMachineTest, AWorkspaceOnlyFaultResetsIntoRecoveringWhichEndsInIdle) 
   EXPECT_EQ(m.mode(), Mode::Recovering);
   EXPECT_EQ(m.fault_bits(), 0U);
   EXPECT_EQ(m.session_id(), 0) << "the session ended with the FAULT";
-  // While the arm moves home by itself nothing else is accepted but estop and shutdown.
+  // While the arm moves by itself nothing else is accepted but estop and shutdown.
   EXPECT_EQ(m.command_rt(Verb::StartSession, 4, true, events), CommandResult::RefusedMode);
   EXPECT_EQ(m.command_rt(Verb::Resume, 3, true, events), CommandResult::RefusedMode);
   EXPECT_EQ(m.command_rt(Verb::Hold, 3, true, events), CommandResult::RefusedMode);

@@ -395,7 +395,7 @@ void Trainer::reset_fault(RobotRun& r, const RobotError& why) {
             const auto t = Clock::now();
             if (stop_requested()) return true;
             if (t < reset_from) return false;
-            // RECOVERING (a workspace FAULT's reset) moves home by itself and ends in IDLE,
+            // RECOVERING (a workspace FAULT's reset) moves by itself and ends in IDLE,
             // which begin_session waits for: no more reset_fault meanwhile.
             if (r.env->status() && r.env->status()->mode != controller_status_t::MODE_FAULT)
               return true;

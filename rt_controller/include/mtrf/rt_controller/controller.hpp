@@ -11,8 +11,9 @@
 // HOLD brakes to a stop within the limiter's limits, SAFE_IDLE holds with low gains, FAULT
 // stops by its causes' kind (safety::StopKind: brakes and holds like HOLD, re-enabling motors
 // that latched COMMAND_TIMEOUT into that hold, or damps only when a measurement or a drive is
-// not trusted), RECOVERING (reset_fault with only the EE outside the box) moves home slowly
-// with gravity feed-forward and every check but the workspace box armed, then goes IDLE.
+// not trusted), RECOVERING (reset_fault with only the EE outside the box) moves the EE slowly
+// back into the box and to its home point with gravity feed-forward and every check but the
+// workspace box armed, then goes IDLE.
 //
 // Start-up (docs/can_protocol.md §8): zero commands until every joint replied, ENABLE (repeated
 // every kEnableRepeatCycles), then normal cycles only once every joint acknowledged ENABLE *and*
@@ -98,13 +99,29 @@ struct ControllerConfig {
   // the joint farthest from home (contact, or a joint held by something, blocks it).
   double homing_timeout_s = 30.0;
   // RECOVERING (docs/safety.md "Workspace recovery"): reset_fault of a workspace-only FAULT is
-  // accepted when every joint is this slow; the move home runs at this fraction of each joint's
-  // velocity, acceleration and jerk limits and must end (setpoint home, EE inside the box grown
-  // by workspace_fault_margin_m, every joint this slow again) within the timeout, else FAULT
-  // (workspace) again.
+  // accepted when every joint is this slow; the move runs at this fraction of each joint's
+  // velocity, acceleration and jerk limits and must end (setpoint at its target, EE inside the
+  // box grown by workspace_fault_margin_m, every joint this slow again) within the timeout, else
+  // FAULT (workspace) again.
   double recovery_start_velocity_max_rad_s = 0.2;
   double recovery_limit_scale = 0.25;
   double recovery_timeout_s = 30.0;
+  // The move (docs/safety.md "Workspace recovery"): the EE straight back into the box, then
+  // straight to where it is at the home pose, and it stays there. Every
+  // recovery_retarget_cycles the arm's target becomes the measured q plus the damped least
+  // squares step (damping recovery_dls_damping_m) that moves the EE by at most recovery_step_m
+  // toward the aim: the nearest point recovery_inset_m inside every face until the EE is inside
+  // the box shrunk by half the inset, then the home pose's EE position, until it is within
+  // recovery_arrive_m of it. Not recovery_progress_m nearer the aim within recovery_stall_s
+  // (a contact, a joint on its soft limit): on the way into the box, the move home in joint
+  // space instead; inside it, the arm stays where it is.
+  double recovery_inset_m = 0.05;
+  double recovery_step_m = 0.02;
+  int recovery_retarget_cycles = 100;
+  double recovery_dls_damping_m = 0.05;
+  double recovery_arrive_m = 0.02;
+  double recovery_progress_m = 0.005;
+  double recovery_stall_s = 3.0;
   // End-effector box (world frame): a measured EE outside it, grown by the margin, faults.
   bool has_workspace = false;
   std::array<double, 3> workspace_min_m{}, workspace_max_m{};
@@ -218,6 +235,8 @@ class Controller {
     int joint = -1;
   };
   ResetVerdict reset_check_rt() const;
+  void start_recovery_rt();
+  void aim_into_box_rt();
   void step_recovery_rt(LimiterResult r);
   void set_limiter_scale_rt(double scale);
   void apply_commands_rt(int64_t now_ns);
@@ -280,10 +299,20 @@ class Controller {
   double ee_m_[3] = {0, 0, 0};               // measured EE (world), valid when ee_valid_
   bool ee_valid_ = false;
   int64_t recovery_cycles_ = 0;  // cycles of RECOVERING with the motors enabled
-  int64_t homing_cycles_ = 0;    // cycles of INIT's move home with the motors enabled
-  bool has_arm_joints_ = false;  // RECOVERING homes the arm; without one, every joint
-  bool stopping_ = false;        // begin_stop_rt() was called
-  bool stop_braking_ = false;    // ... and hold_target_ is its stopping point
+  // RECOVERING's stage; recovery_target_: the arm's targets of the Cartesian stages.
+  enum class RecoveryStage { IntoBox, ToHomePoint, Settle, Home };
+  void enter_recovery_stage_rt(RecoveryStage stage);
+  RecoveryStage recovery_stage_ = RecoveryStage::Home;
+  double recovery_best_m_ = 0.0;     // the EE's nearest to its aim in this stage ...
+  int64_t recovery_best_cycle_ = 0;  // ... first reached at this recovery cycle
+  double home_ee_m_[3] = {0, 0, 0};  // the EE at the home pose (world), when home_ee_valid_
+  bool home_ee_valid_ = false;
+  std::vector<double> recovery_target_;
+  std::vector<double> jacobian_;  // the EE's position Jacobian, 3 x n_, row-major
+  int64_t homing_cycles_ = 0;     // cycles of INIT's move home with the motors enabled
+  bool has_arm_joints_ = false;   // RECOVERING homes the arm; without one, every joint
+  bool stopping_ = false;         // begin_stop_rt() was called
+  bool stop_braking_ = false;     // ... and hold_target_ is its stopping point
   // FAULT: the joints a latched cause damps (StopKind::Damp: their measurement or drive is not
   // trusted) until the reset; every other joint holds. fault_damping_: at least one is.
   std::unique_ptr<bool[]> damped_;

@@ -12,6 +12,10 @@ class GravityModel {
   // The end-effector position [m, world] at the q of the last gravity_rt() call, when the model
   // knows it (the workspace check uses it); false otherwise.
   virtual bool ee_position_rt(double* /*p_m*/) const noexcept { return false; }
+  // The end effector's position Jacobian [m/rad, world] at the same q: 3 rows of one column per
+  // joint (description order), row-major, when the model knows it (RECOVERING's move into the
+  // box uses it); false otherwise.
+  virtual bool ee_jacobian_rt(double* /*jacobian_m_per_rad*/) noexcept { return false; }
 };
 
 // No feed-forward (a robot whose joints carry no gravity load, or tests).

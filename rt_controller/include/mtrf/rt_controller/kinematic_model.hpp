@@ -109,11 +109,13 @@ class MujocoGravity final : public GravityModel {
   // RT: tau = gravity torque at q (zero velocity, zero acceleration), description order.
   void gravity_rt(const double* q_rad, double* tau_Nm) noexcept override;
   bool ee_position_rt(double* p_m) const noexcept override;
+  bool ee_jacobian_rt(double* jacobian_m_per_rad) noexcept override;
 
  private:
   const MjcfModel* model_;
   mjData* data_ = nullptr;
   std::vector<mjtNum> bias_;
+  std::vector<mjtNum> jacp_;  // 3 x nv, MuJoCo's dof order
 };
 
 }  // namespace mtrf::rt

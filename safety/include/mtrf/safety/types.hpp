@@ -16,7 +16,7 @@ enum class Mode : int8_t {
   Hold = 3,        // no valid action for the hold timeout: stopped, holding the last target
   SafeIdle = 4,    // no valid action for the safe-idle timeout: low gains, session ended
   Fault = 5,       // latched: a controlled stop (or damping, see StopKind), until reset_fault
-  Recovering = 6,  // reset_fault of a workspace-only FAULT: a slow move home, actions refused
+  Recovering = 6,  // reset_fault of a workspace-only FAULT: a slow move into the box, actions refused
 };
 
 enum class FaultCode : int16_t {
