@@ -387,16 +387,19 @@ void Controller::choose_limiter_target_rt() {
   const bool recovering = mode == safety::Mode::Recovering && !stopping_;
   if (recovering) aim_into_box_rt();
   for (std::size_t j = 0; j < n_; ++j) {
-    // RECOVERING moves the arm (the box is the arm's) and holds the hand where the reset found
-    // it: fingers driven home against contact that let go would snap. A robot without an arm
-    // (the gantry pincer) brings every joint home.
-    const bool homing = !stopping_ && (mode == safety::Mode::Init ||
-                                       (recovering && (config_.joints[j].arm || !has_arm_joints_)));
-    lim_in_.target_position[j] = mode == safety::Mode::Running ? action_target_[j]
-                                 : homing && recovering && recovery_stage_ != RecoveryStage::Home
-                                     ? recovery_target_[j]
-                                 : homing ? config_.joints[j].home_rad
-                                          : hold_target_[j];
+    const double home = config_.joints[j].home_rad;
+    double target = hold_target_[j];
+    if (mode == safety::Mode::Running) {
+      target = action_target_[j];
+    } else if (mode == safety::Mode::Init && !stopping_) {
+      target = home;
+    } else if (recovering && (config_.joints[j].arm || !has_arm_joints_)) {
+      // RECOVERING moves the arm (the box is the arm's) and holds the hand where the reset found
+      // it: fingers driven home against contact that let go would snap. A robot without an arm
+      // (the gantry pincer) brings every joint home.
+      target = recovery_stage_ == RecoveryStage::Home ? home : recovery_target_[j];
+    }
+    lim_in_.target_position[j] = target;
   }
   const LimiterResult r = limiter_.update_rt(lim_in_, lim_out_);
   if (is_error(r)) {
