@@ -72,22 +72,19 @@ void Controller::aim_into_box_rt() {
     distance_m += e[i] * e[i];
   }
   distance_m = std::sqrt(distance_m);
-  const bool there =
-      recovery_stage_ == RecoveryStage::ToHomePoint && distance_m <= config_.recovery_arrive_m;
+  if (recovery_stage_ == RecoveryStage::ToHomePoint && distance_m <= config_.recovery_arrive_m) {
+    enter_recovery_stage_rt(RecoveryStage::Settle);  // there: the targets stay
+    return;
+  }
   if (distance_m < recovery_best_m_ - config_.recovery_progress_m) {
     recovery_best_m_ = distance_m;
     recovery_best_cycle_ = recovery_cycles_;
-  } else if (there ||
-             static_cast<double>(recovery_cycles_ - recovery_best_cycle_) * config_.period_s >
-                 config_.recovery_stall_s) {
-    // Blocked on the way in: home in joint space instead. Near the home point, or blocked on the
-    // way there (inside the box): the targets stay where they are.
+  } else if (static_cast<double>(recovery_cycles_ - recovery_best_cycle_) * config_.period_s >
+             config_.recovery_stall_s) {
+    // Blocked on the way in: home in joint space instead. Blocked on the way to the home point
+    // (inside the box): the targets stay where they are.
     enter_recovery_stage_rt(recovery_stage_ == RecoveryStage::IntoBox ? RecoveryStage::Home
                                                                       : RecoveryStage::Settle);
-    return;
-  }
-  if (there) {
-    enter_recovery_stage_rt(RecoveryStage::Settle);
     return;
   }
   if (distance_m > config_.recovery_step_m)

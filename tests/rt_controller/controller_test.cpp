@@ -615,6 +615,18 @@ struct GravityRig {
     }
     return -1.0;
   }
+  // Swung out of the box, come to rest, reset into RECOVERING; false when a step of it fails.
+  bool recovering_from_outside_the_box() {
+    if (swing_out_of_the_box() <= 0.0 || run_until_still(20.0) <= 0.0) return false;
+    rig.command(Verb::ResetFault, 0);
+    rig.cycle();
+    return rig.mode() == Mode::Recovering;
+  }
+  // A contact holds every arm joint where it is: the plant no longer moves them.
+  void block_the_arm() {
+    rig.blocked.assign(rig.n, 0);
+    for (std::size_t j = 0; j < rig.n; ++j) rig.blocked[j] = rig.config.joints[j].arm ? 1 : 0;
+  }
   // Runs until every joint is slower than half the recovery's start velocity; the seconds it
   // took (-1: not within `seconds`).
   double run_until_still(double seconds) {
@@ -845,14 +857,9 @@ TEST(ControllerWorkspace, AMoveIntoTheBoxThatAContactBlocksTurnsToTheMoveHome) {
   GravityRig g;
   ASSERT_TRUE(g.start_running());
   LoopbackRig& rig = g.rig;
-  ASSERT_GT(g.swing_out_of_the_box(), 0.0);
-  ASSERT_GT(g.run_until_still(20.0), 0.0) << "the arm never came to rest";
-  rig.command(Verb::ResetFault, 0);
-  rig.cycle();
-  ASSERT_EQ(rig.mode(), Mode::Recovering);
+  ASSERT_TRUE(g.recovering_from_outside_the_box());
   const std::vector<double> held = rig.q;
-  rig.blocked.assign(rig.n, 0);
-  for (std::size_t j = 0; j < rig.n; ++j) rig.blocked[j] = rig.config.joints[j].arm ? 1 : 0;
+  g.block_the_arm();
   double worst_lead_rad = 0;
   int turned_at = -1;
   const int stall_cycles = static_cast<int>(rig.config.recovery_stall_s / rig.config.period_s);
@@ -883,11 +890,7 @@ TEST(ControllerWorkspace, AMoveThatAContactBlocksInsideTheBoxEndsInIdleWhereTheA
   GravityRig g;
   ASSERT_TRUE(g.start_running());
   LoopbackRig& rig = g.rig;
-  ASSERT_GT(g.swing_out_of_the_box(), 0.0);
-  ASSERT_GT(g.run_until_still(20.0), 0.0) << "the arm never came to rest";
-  rig.command(Verb::ResetFault, 0);
-  rig.cycle();
-  ASSERT_EQ(rig.mode(), Mode::Recovering);
+  ASSERT_TRUE(g.recovering_from_outside_the_box());
   const double inset_m = 0.5 * rig.config.recovery_inset_m;
   const double in_s = rig.run_until(
       [&] {
@@ -901,8 +904,7 @@ TEST(ControllerWorkspace, AMoveThatAContactBlocksInsideTheBoxEndsInIdleWhereTheA
       },
       15.0);
   ASSERT_GT(in_s, 0.0) << "the EE never came into the box";
-  rig.blocked.assign(rig.n, 0);
-  for (std::size_t j = 0; j < rig.n; ++j) rig.blocked[j] = rig.config.joints[j].arm ? 1 : 0;
+  g.block_the_arm();
   const std::vector<double> held = rig.q;
   const double idle_s = rig.run_until([&] { return rig.mode() != Mode::Recovering; }, 15.0);
   ASSERT_GT(idle_s, 0.0) << "still RECOVERING";
